@@ -1,7 +1,14 @@
 """Model sources: turn any supported model file into MJCF text.
 
-MJCF is codegen's one input language; other formats (URDF, DH tables) are
-converted to an equivalent MJCF here, which can also be simulated by MuJoCo.
+MJCF is codegen's one input language; other formats are converted to an
+EQUIVALENT MJCF here (same frames, joints, inertias, limits), which MuJoCo 2.2
+can also simulate. Chosen by file name:
+
+    *.xml                 MJCF, returned as is
+    *.urdf                URDF        -> codegen/urdf.py (rules: codegen/URDF.md)
+    *.toml (*.dh.toml)    DH table    -> codegen/dh.py   (schema: codegen/DH_FORMAT.md)
+
+Every problem is a ModelError whose message names the file and the element.
 """
 import pathlib
 
@@ -15,6 +22,14 @@ def to_mjcf(path):
     path = pathlib.Path(path)
     if not path.exists():
         raise ModelError(f"{path}: no such file")
-    if path.suffix == ".xml":
+    suffix = path.suffix.lower()
+    if suffix == ".xml":
         return path.read_text()
-    raise ModelError(f"{path}: unsupported model file type '{path.suffix}' (expected .xml)")
+    if suffix == ".urdf":
+        from . import urdf
+        return urdf.to_mjcf(path)
+    if suffix == ".toml":
+        from . import dh
+        return dh.to_mjcf(path)
+    raise ModelError(f"{path}: unsupported model file type '{path.suffix}' "
+                     "(expected .xml (MJCF), .urdf or .dh.toml)")
