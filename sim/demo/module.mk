@@ -1,0 +1,22 @@
+# sim/demo: `make demo` (two-link vertical arm, PD + gravity comp, MuJoCo plant,
+# OSMesa render) and the g(q)-vs-MuJoCo check program used by tests/python/test_demo.py.
+DEMO_BIN    := $(BUILD)/sim/demo_pd
+DEMO_GCHECK := $(BUILD)/sim/demo_gcheck
+DEMO_CFLAGS  = $(CFLAGS) -Isim/demo -Isim/render
+# (render objects named directly: this fragment is read before sim/render/module.mk)
+
+$(BUILD)/sim/demo/%.o: sim/demo/%.c $(wildcard sim/demo/*.h) $(wildcard sim/render/*.h) $(wildcard core/include/armctl/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(DEMO_CFLAGS) -c $< -o $@
+
+$(DEMO_BIN): $(BUILD)/sim/demo/demo_pd.o $(BUILD)/sim/demo/demo_ctrl.o $(BUILD)/sim/demo/demo_arm.o $(BUILD)/sim/render/armsim_render.o $(BUILD)/sim/render/armsim_png.o $(BUILD)/libarmctl.a
+	$(CC) -o $@ $^ $(MUJOCO_LIBS) $(OSMESA_LIBS) -lm
+
+$(DEMO_GCHECK): $(BUILD)/sim/demo/demo_gcheck.o $(BUILD)/sim/demo/demo_arm.o
+	$(CC) -o $@ $^ $(MUJOCO_LIBS) -lm
+
+ALL_TARGETS += $(DEMO_BIN) $(DEMO_GCHECK)
+PYTEST_DEPS += $(DEMO_BIN) $(DEMO_GCHECK)
+
+_demo: $(DEMO_BIN)
+	@mkdir -p out && $(DEMO_BIN) sim/models/demo_vertical2.xml out/demo.png
