@@ -1,0 +1,218 @@
+/* armctl_path: velocity-limited reaching paths (abr_control's PathPlanner),
+ * streamed into caller-owned memory.
+ *
+ * A path is a position profile (the shape, step(t): [0,1] -> R^3 with
+ * step(0) = 0 and step(1) = 1) warped onto the start -> target line, walked
+ * at a speed schedule built from a velocity profile (ramp up, cruise, ramp
+ * down), with the orientation SLERPed in proportion to the arc length
+ * covered. Differences from abr_control, on purpose:
+ *   - the speed schedule is a closed-form function of time, so the path can
+ *     be sampled at any t (armctl_path_sample) and the last row is exactly
+ *     the target at exactly the target speed (no int() truncation miss);
+ *   - the highest reachable cruise speed of a short path is solved for in
+ *     closed form (not searched in 0.1 m/s steps); armctl_path_cruise_velocity
+ *     reports it;
+ *   - the start/target alignment has no singularity at n = -(1,1,1)/sqrt(3);
+ *   - velocity is the analytic path velocity (speed x unit tangent), angular
+ *     velocity the true world-frame omega (Euler-angle rates on request:
+ *     ARMCTL_PATH_ANGVEL_EULER_RATES);
+ *   - a pure re-orientation (same position, different orientation) is a
+ *     valid path: the schedule then runs over the rotation angle (rad) with
+ *     max/start/target velocity read as angular speeds (rad/s);
+ *   - nothing is allocated: the warped shape is sampled into a caller table
+ *     (armctl_path_worksize bytes) and rows are produced on demand.
+ * Trade-off: the shape is the polyline through n_sample_points samples (as
+ * abr_control's interpolators), so the tangent is piecewise constant; more
+ * sample points give a smoother tangent at 32 bytes each. */
+#ifndef ARMCTL_PATH_H
+#define ARMCTL_PATH_H
+
+#include <stddef.h>
+#include "armctl/status.h"
+
+/* ---- position profiles (core/src/path_profiles.c) ----------------------- */
+
+enum {
+    ARMCTL_PATH_POS_LINEAR = 0,
+    ARMCTL_PATH_POS_SIN,
+    ARMCTL_PATH_POS_ELLIPSE,
+    ARMCTL_PATH_POS_POINTS,
+    ARMCTL_PATH_POS_USER
+};
+
+/* Tolerance of the step(0) = [0,0,0], step(1) = [1,1,1] contract check. */
+#define ARMCTL_PATH_PROFILE_TOL 1e-6
+
+/* User shape: write step(t) for t in [0, 1] into out. Must not allocate if
+ * the path is used from a real-time loop (it is called while planning only). */
+typedef void (*armctl_path_step_fn)(void *user, double t, double out[3]);
+
+/* Plain data, filled by one of the armctl_path_pos_* constructors. */
+typedef struct armctl_path_pos_profile {
+    int kind;                   /* ARMCTL_PATH_POS_* */
+    int n_sample_points;        /* samples of the shape used by the planner (>= 2) */
+    int sin_on[3];              /* SinCurve: 1 where the axis follows the sine */
+    double sin_cycles[3];       /* SinCurve: remapped cycles c' = 4(c - 1) + 1 */
+    double horz_stretch;        /* Ellipse: b (negative bulges the other way) */
+    int plane[2];               /* Ellipse: axis indices (0 x, 1 y, 2 z) of the plane */
+    const double *times;        /* FromPoints: m increasing times (caller-owned) */
+    const double *points;       /* FromPoints: m x 3 row-major points (caller-owned) */
+    int n_points;               /* FromPoints: m */
+    armctl_path_step_fn step;   /* user shape */
+    void *user;                 /* user shape's context */
+    const char *err_arg;        /* after a failed constructor: name of the bad argument */
+} armctl_path_pos_profile;
+
+/* step(t) = [t, t, t]. abr_control's default n_sample_points is 10. */
+int armctl_path_pos_linear(armctl_path_pos_profile *p, int n_sample_points);
+/* Sine along the listed axes (a subset of "xyz", e.g. "x" or "xz"): component
+ * sin(c' t pi/2) with c' = 4(c - 1) + 1, otherwise t; cycles[3] is per axis
+ * x, y, z and is not modified. Non-integer cycles break step(1) = 1 -> EINVAL. */
+int armctl_path_pos_sin(armctl_path_pos_profile *p, const char *axes,
+                        const double cycles[3], int n_sample_points);
+/* Half ellipse in `plane` ("xy", "yz", "xz", ...) with horizontal stretch b;
+ * the bulge from the straight line is b*sqrt(2) in shape units, i.e.
+ * b*sqrt(2/3)*distance once warped. */
+int armctl_path_pos_ellipse(armctl_path_pos_profile *p, double horz_stretch,
+                            const char *plane, int n_sample_points);
+/* Linear interpolation through m >= 2 points at strictly increasing times
+ * covering [0, 1]; the arrays stay owned by the caller and must outlive p. */
+int armctl_path_pos_points(armctl_path_pos_profile *p, const double times[] /* m */,
+                           const double points[] /* m x 3 */, int m, int n_sample_points);
+/* A user shape; its contract is checked here (step(0), step(1) within 1e-6). */
+int armctl_path_pos_user(armctl_path_pos_profile *p, armctl_path_step_fn step,
+                         void *user, int n_sample_points);
+/* Shape value at t in [0, 1]; ARMCTL_EINVAL outside, ARMCTL_ENONFINITE on NaN. */
+int armctl_path_pos_step(const armctl_path_pos_profile *p, double t, double out[3]);
+
+/* ---- velocity profiles (core/src/path_profiles.c) ----------------------- */
+
+enum { ARMCTL_PATH_VEL_LINEAR = 0, ARMCTL_PATH_VEL_GAUSSIAN };
+
+/* A ramp from v0 to v1 takes T = |v1 - v0| / acceleration, so `acceleration`
+ * is the mean acceleration; the Linear ramp's is constant, the Gaussian's
+ * peaks at n_sigma e^(-1/2) / (1 - e^(-n_sigma^2/2)) times it (1.840 a for
+ * n_sigma = 3). Normalised shape g(tau), tau = t/T in [0, 1]:
+ *   Linear    g = tau
+ *   Gaussian  g = (e^(-n^2 (tau-1)^2 / 2) - e^(-n^2/2)) / (1 - e^(-n^2/2))
+ * A rising ramp is v0 + (v1 - v0) g(tau); a falling ramp is the time mirror
+ * of the rising one, v1 + (v0 - v1) g(1 - tau) (abr_control's reversed ramp). */
+typedef struct armctl_path_vel_profile {
+    int kind;             /* ARMCTL_PATH_VEL_* */
+    double dt;            /* planning time step (s) */
+    double acceleration;  /* mean ramp acceleration (m/s^2, or rad/s^2) */
+    double n_sigma;       /* Gaussian width (abr_control default 3) */
+    double shape_mean;    /* integral of g over [0, 1]: 1/2 Linear, 0.41009 Gaussian(3) */
+    const char *err_arg;  /* after a failed constructor: name of the bad argument */
+} armctl_path_vel_profile;
+
+int armctl_path_vel_linear(armctl_path_vel_profile *v, double dt, double acceleration);
+int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double acceleration,
+                             double n_sigma);
+/* Normalised shape g(tau), tau clamped to [0, 1]. */
+double armctl_path_vel_shape(const armctl_path_vel_profile *v, double tau);
+/* Integral of g over [0, tau], tau clamped to [0, 1] (closed form). */
+double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double tau);
+/* Duration |v1 - v0| / acceleration of the ramp (s). */
+double armctl_path_vel_ramp_time(const armctl_path_vel_profile *v, double v0, double v1);
+/* Distance covered by the continuous ramp: T (min(v0,v1) + |v1 - v0| shape_mean). */
+double armctl_path_vel_ramp_distance(const armctl_path_vel_profile *v, double v0, double v1);
+/* abr_control's discrete ramp: n = int(T/dt) samples at tau = k/(n-1)
+ * (n = 1 gives [v1], v0 == v1 gives n = 0). *n gets the count; out (capacity
+ * cap, may be NULL when cap is 0, i.e. a size query) gets min(n, cap) samples.
+ * ARMCTL_EINVAL on negative speeds, ARMCTL_ENONFINITE on NaN/Inf,
+ * ARMCTL_ESIZE if n does not fit an int. */
+int armctl_path_vel_ramp(const armctl_path_vel_profile *v, double v0, double v1,
+                         double out[] /* cap */, size_t cap, int *n);
+
+/* ---- the planner (core/src/path.c) -------------------------------------- */
+
+enum { ARMCTL_PATH_ORIENT_NONE = 0, ARMCTL_PATH_ORIENT_EULER, ARMCTL_PATH_ORIENT_QUAT };
+
+/* Request flags. */
+#define ARMCTL_PATH_ANGVEL_EULER_RATES 1u  /* columns 9..11 = d/dt of the Euler angles, not omega */
+
+/* Zero-size thresholds: a position change below this is no move (m), an
+ * orientation change below this no rotation (rad). */
+#define ARMCTL_PATH_MIN_DISTANCE 1e-9
+#define ARMCTL_PATH_MIN_ANGLE 1e-9
+
+typedef struct armctl_path_request {
+    double start_position[3];     /* m */
+    double target_position[3];    /* m */
+    double max_velocity;          /* > 0 (m/s; rad/s for a pure re-orientation) */
+    double start_velocity;        /* in [0, max_velocity] */
+    double target_velocity;       /* in [0, max_velocity] */
+    int orientation;              /* ARMCTL_PATH_ORIENT_*: how to read the next two */
+    double start_orientation[4];  /* Euler (first 3, rad, planner's axes) or unit quat [w x y z] */
+    double target_orientation[4];
+    unsigned flags;               /* ARMCTL_PATH_ANGVEL_EULER_RATES */
+} armctl_path_request;
+
+/* The plan. Fields are readable; change them only through these functions. */
+typedef struct armctl_path {
+    armctl_path_pos_profile pos;  /* copies of the profiles */
+    armctl_path_vel_profile vel;
+    int axes;                     /* Euler axis code id (armctl_rot_axes_from_string) */
+    double *table;                /* n_pts x 4: arc length s, x, y, z (caller memory) */
+    int n_pts;
+    int planned;                  /* 1 after a successful generate */
+    int has_orient, pure_rot;
+    unsigned flags;
+    double start[3], target[3];
+    double D;                     /* schedule length: arc length (m) or angle (rad) */
+    double v0, vc, v1;            /* start, cruise, target speed */
+    double T_up, T_c, T_down, T_total;
+    double d_up, d_c;             /* distance of ramp up and cruise */
+    double q0[4], q1[4];          /* start and target quaternions (shortest arc: q0.q1 >= 0) */
+    double axis[3], theta;        /* world-frame rotation axis and angle from q0 to q1 */
+    int K;                        /* index of the last row: rows k < K at k dt, row K at T_total */
+    int k;                        /* streaming cursor */
+    const char *err_arg;          /* after a failed generate: name of the bad argument */
+} armctl_path;
+
+/* Bytes of caller memory (8-byte aligned) for a planner over this profile. */
+size_t armctl_path_worksize(const armctl_path_pos_profile *pos);
+/* Bind profiles (copied), Euler axis code (NULL = "rxyz") and memory; no plan yet.
+ * ARMCTL_EINVAL on an unknown axis code, ARMCTL_ESIZE if size is too small. */
+int armctl_path_init(armctl_path *p, const armctl_path_pos_profile *pos,
+                     const armctl_path_vel_profile *vel, const char *axes,
+                     void *mem, size_t size);
+/* Fill a request with defaults: all zeros (so Euler orientations 0), max_velocity 1,
+ * orientation ARMCTL_PATH_ORIENT_NONE. */
+void armctl_path_request_default(armctl_path_request *r);
+/* Plan a path and rewind the cursor. On failure the previous plan is
+ * dropped, p->err_arg names the bad field and the status says why:
+ * ARMCTL_ENONFINITE NaN/Inf, ARMCTL_EINVAL max_velocity <= 0, negative speed,
+ * non-unit quaternion, zero distance without rotation; ARMCTL_ERANGE a start
+ * or target speed above max_velocity, or a path too short to change from the
+ * start to the target speed at the profile's acceleration. */
+int armctl_path_generate(armctl_path *p, const armctl_path_request *req);
+/* Values in one row: 6 (pos, vel) or 12 (pos, vel, Euler angles, omega). */
+int armctl_path_row_len(const armctl_path *p);
+/* Number of rows of the planned path (0 before a plan). */
+int armctl_path_n_timesteps(const armctl_path *p);
+/* Time (s) of the last row, at which the target is reached exactly. */
+double armctl_path_time_to_converge(const armctl_path *p);
+/* Time (s) of row k (clamped to the last row). */
+double armctl_path_row_time(const armctl_path *p, int k);
+/* The chosen cruise speed (<= max_velocity; lower for a short path). */
+double armctl_path_cruise_velocity(const armctl_path *p);
+/* Row at time t (s), clamped to [0, time_to_converge]; ARMCTL_ESTATE before a
+ * plan, ARMCTL_ENONFINITE for a NaN t. */
+int armctl_path_sample(const armctl_path *p, double t, double row[] /* row_len */);
+/* The current row, then advance; holds the last row once reached. */
+int armctl_path_next(armctl_path *p, double row[] /* row_len */);
+/* Rewind the streaming cursor to row 0. */
+void armctl_path_reset(armctl_path *p);
+/* Write all rows into out; ARMCTL_ESIZE if n_rows < n_timesteps. */
+int armctl_path_write(const armctl_path *p, double out[] /* n_rows x row_len */, size_t n_rows);
+/* Orientation quaternion [w x y z] at time t (identity-free: requires an orientation plan). */
+int armctl_path_sample_quat(const armctl_path *p, double t, double q[4]);
+/* sizeof the structs, for bindings that treat them as opaque. */
+size_t armctl_path_sizeof(void);
+size_t armctl_path_pos_profile_sizeof(void);
+size_t armctl_path_vel_profile_sizeof(void);
+size_t armctl_path_request_sizeof(void);
+
+#endif

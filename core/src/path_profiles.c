@@ -1,0 +1,360 @@
+/* armctl path profiles: the shapes (position profiles) and speed ramps
+ * (velocity profiles) the planner in path.c combines.
+ *
+ * Position profiles are plain data plus one evaluation function, so a
+ * profile can be copied into the planner and evaluated without allocating.
+ * Every constructor checks abr_control's contract step(0) = [0,0,0],
+ * step(1) = [1,1,1] (to ARMCTL_PATH_PROFILE_TOL) and reports the bad
+ * argument by name in err_arg. FromPoints and user shapes keep pointers to
+ * caller memory instead of copying it (no fixed capacity, no heap).
+ *
+ * Velocity profiles are described by a normalised shape g(tau) on [0, 1]
+ * with a closed-form integral, so the planner can compute ramp distances
+ * and the reachable cruise speed exactly; the discrete ramp
+ * (armctl_path_vel_ramp) reproduces abr_control's sampling. */
+#include "armctl/path.h"
+
+#include <assert.h>
+#include <math.h>
+#include <string.h>
+
+/* M_PI is not C99; spelled out to full precision. */
+#define PATH_PI 3.14159265358979323846
+#define PATH_SQRT2 1.41421356237309504880
+
+static int all_finite(const double *x, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+static void pos_clear(armctl_path_pos_profile *p, int kind, int n_sample_points)
+{
+    memset(p, 0, sizeof *p);
+    p->kind = kind;
+    p->n_sample_points = n_sample_points;
+    p->err_arg = NULL;
+}
+
+/* Shape evaluation without the range check (t is already in [0, 1]). */
+static void pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
+{
+    switch (p->kind) {
+    case ARMCTL_PATH_POS_LINEAR:
+        out[0] = out[1] = out[2] = t;
+        break;
+    case ARMCTL_PATH_POS_SIN:
+        for (int i = 0; i < 3; i++)
+            out[i] = p->sin_on[i] ? sin(p->sin_cycles[i] * t * PATH_PI / 2.0) : t;
+        break;
+    case ARMCTL_PATH_POS_ELLIPSE: {
+        /* y = b sqrt(1 - (t - 1/2)^2 / (1/4)); [u, w] = sqrt(2) [t, y] Rot(-pi/4)
+         * as a row vector, which simplifies to u = t - y, w = t + y. */
+        double r = 1.0 - (t - 0.5) * (t - 0.5) / 0.25;
+        double y = p->horz_stretch * sqrt(r > 0.0 ? r : 0.0);
+        int third = 3 - p->plane[0] - p->plane[1];
+        out[p->plane[0]] = t - y;
+        out[p->plane[1]] = t + y;
+        out[third] = t;
+        break;
+    }
+    case ARMCTL_PATH_POS_POINTS: {
+        const double *tt = p->times, *pp = p->points;
+        int m = p->n_points, lo = 0, hi = m - 1;
+        if (t <= tt[0]) {
+            memcpy(out, pp, 3 * sizeof(double));
+            break;
+        }
+        if (t >= tt[m - 1]) {
+            memcpy(out, pp + 3 * (m - 1), 3 * sizeof(double));
+            break;
+        }
+        while (hi - lo > 1) {   /* invariant: tt[lo] <= t < tt[hi] */
+            int mid = (lo + hi) / 2;
+            if (tt[mid] <= t)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        double w = (t - tt[lo]) / (tt[hi] - tt[lo]);
+        for (int i = 0; i < 3; i++)
+            out[i] = pp[3 * lo + i] + w * (pp[3 * hi + i] - pp[3 * lo + i]);
+        break;
+    }
+    case ARMCTL_PATH_POS_USER:
+        p->step(p->user, t, out);
+        break;
+    default:
+        assert(!"unknown position profile kind");
+    }
+}
+
+/* Shared tail of every constructor: sample count and the endpoint contract. */
+static int pos_finish(armctl_path_pos_profile *p, const char *shape_arg)
+{
+    double a[3], b[3];
+    if (p->n_sample_points < 2) {
+        p->err_arg = "n_sample_points";
+        return ARMCTL_EINVAL;
+    }
+    pos_eval(p, 0.0, a);
+    pos_eval(p, 1.0, b);
+    if (!all_finite(a, 3) || !all_finite(b, 3)) {
+        p->err_arg = shape_arg;
+        return ARMCTL_ENONFINITE;
+    }
+    for (int i = 0; i < 3; i++)
+        if (fabs(a[i]) > ARMCTL_PATH_PROFILE_TOL || fabs(b[i] - 1.0) > ARMCTL_PATH_PROFILE_TOL) {
+            p->err_arg = shape_arg;
+            return ARMCTL_EINVAL;
+        }
+    return ARMCTL_OK;
+}
+
+int armctl_path_pos_linear(armctl_path_pos_profile *p, int n_sample_points)
+{
+    assert(p);
+    pos_clear(p, ARMCTL_PATH_POS_LINEAR, n_sample_points);
+    return pos_finish(p, "step");
+}
+
+/* Axis letter -> index, or -1. */
+static int axis_index(char c)
+{
+    return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1;
+}
+
+int armctl_path_pos_sin(armctl_path_pos_profile *p, const char *axes,
+                        const double cycles[3], int n_sample_points)
+{
+    assert(p && cycles);
+    pos_clear(p, ARMCTL_PATH_POS_SIN, n_sample_points);
+    if (!axes) {
+        p->err_arg = "axes";
+        return ARMCTL_EINVAL;
+    }
+    for (const char *c = axes; *c; c++) {
+        int i = axis_index(*c);
+        if (i < 0 || p->sin_on[i]) {   /* unknown letter or repeated axis */
+            p->err_arg = "axes";
+            return ARMCTL_EINVAL;
+        }
+        p->sin_on[i] = 1;
+    }
+    if (!all_finite(cycles, 3)) {
+        p->err_arg = "cycles";
+        return ARMCTL_ENONFINITE;
+    }
+    for (int i = 0; i < 3; i++)
+        p->sin_cycles[i] = 4.0 * (cycles[i] - 1.0) + 1.0;   /* abr_control's remapping */
+    return pos_finish(p, "cycles");
+}
+
+int armctl_path_pos_ellipse(armctl_path_pos_profile *p, double horz_stretch,
+                            const char *plane, int n_sample_points)
+{
+    assert(p);
+    pos_clear(p, ARMCTL_PATH_POS_ELLIPSE, n_sample_points);
+    if (!isfinite(horz_stretch)) {
+        p->err_arg = "horz_stretch";
+        return ARMCTL_ENONFINITE;
+    }
+    if (!plane || strlen(plane) != 2 || axis_index(plane[0]) < 0 || axis_index(plane[1]) < 0
+        || plane[0] == plane[1]) {
+        p->err_arg = "plane";
+        return ARMCTL_EINVAL;
+    }
+    p->horz_stretch = horz_stretch;
+    p->plane[0] = axis_index(plane[0]);
+    p->plane[1] = axis_index(plane[1]);
+    return pos_finish(p, "horz_stretch");
+}
+
+int armctl_path_pos_points(armctl_path_pos_profile *p, const double times[],
+                           const double points[], int m, int n_sample_points)
+{
+    assert(p);
+    pos_clear(p, ARMCTL_PATH_POS_POINTS, n_sample_points);
+    if (m < 2 || !times) {
+        p->err_arg = "x";
+        return ARMCTL_EINVAL;
+    }
+    if (!points) {
+        p->err_arg = "y";
+        return ARMCTL_EINVAL;
+    }
+    if (!all_finite(times, m)) {
+        p->err_arg = "x";
+        return ARMCTL_ENONFINITE;
+    }
+    if (!all_finite(points, 3 * m)) {
+        p->err_arg = "y";
+        return ARMCTL_ENONFINITE;
+    }
+    for (int i = 1; i < m; i++)
+        if (!(times[i] > times[i - 1])) {
+            p->err_arg = "x";
+            return ARMCTL_EINVAL;
+        }
+    if (times[0] > ARMCTL_PATH_PROFILE_TOL || times[m - 1] < 1.0 - ARMCTL_PATH_PROFILE_TOL) {
+        p->err_arg = "x";   /* the times must cover [0, 1] */
+        return ARMCTL_EINVAL;
+    }
+    p->times = times;
+    p->points = points;
+    p->n_points = m;
+    return pos_finish(p, "y");
+}
+
+int armctl_path_pos_user(armctl_path_pos_profile *p, armctl_path_step_fn step,
+                         void *user, int n_sample_points)
+{
+    assert(p);
+    pos_clear(p, ARMCTL_PATH_POS_USER, n_sample_points);
+    if (!step) {
+        p->err_arg = "step";
+        return ARMCTL_EINVAL;
+    }
+    p->step = step;
+    p->user = user;
+    return pos_finish(p, "step");
+}
+
+int armctl_path_pos_step(const armctl_path_pos_profile *p, double t, double out[3])
+{
+    assert(p && out);
+    if (isnan(t))
+        return ARMCTL_ENONFINITE;
+    if (t < 0.0 || t > 1.0)
+        return ARMCTL_EINVAL;
+    pos_eval(p, t, out);
+    return all_finite(out, 3) ? ARMCTL_OK : ARMCTL_ENONFINITE;
+}
+
+/* ---- velocity profiles --------------------------------------------------- */
+
+static int vel_common(armctl_path_vel_profile *v, int kind, double dt, double a)
+{
+    memset(v, 0, sizeof *v);
+    v->kind = kind;
+    v->err_arg = NULL;
+    if (!isfinite(dt)) {
+        v->err_arg = "dt";
+        return ARMCTL_ENONFINITE;
+    }
+    if (!(dt > 0.0)) {
+        v->err_arg = "dt";
+        return ARMCTL_EINVAL;
+    }
+    if (!isfinite(a)) {
+        v->err_arg = "acceleration";
+        return ARMCTL_ENONFINITE;
+    }
+    if (!(a > 0.0)) {
+        v->err_arg = "acceleration";
+        return ARMCTL_EINVAL;
+    }
+    v->dt = dt;
+    v->acceleration = a;
+    return ARMCTL_OK;
+}
+
+int armctl_path_vel_linear(armctl_path_vel_profile *v, double dt, double acceleration)
+{
+    assert(v);
+    int rc = vel_common(v, ARMCTL_PATH_VEL_LINEAR, dt, acceleration);
+    if (rc)
+        return rc;
+    v->shape_mean = 0.5;
+    return ARMCTL_OK;
+}
+
+int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double acceleration,
+                             double n_sigma)
+{
+    assert(v);
+    int rc = vel_common(v, ARMCTL_PATH_VEL_GAUSSIAN, dt, acceleration);
+    if (rc)
+        return rc;
+    if (!isfinite(n_sigma)) {
+        v->err_arg = "n_sigma";
+        return ARMCTL_ENONFINITE;
+    }
+    /* Below ~1e-3 the shape is numerically the linear ramp and the closed
+     * forms lose digits; above ~37 e^(-n^2/2) underflows harmlessly. */
+    if (!(n_sigma >= 1e-3)) {
+        v->err_arg = "n_sigma";
+        return ARMCTL_EINVAL;
+    }
+    v->n_sigma = n_sigma;
+    v->shape_mean = armctl_path_vel_shape_integral(v, 1.0);
+    return ARMCTL_OK;
+}
+
+static double clamp01(double x)
+{
+    return x < 0.0 ? 0.0 : x > 1.0 ? 1.0 : x;
+}
+
+double armctl_path_vel_shape(const armctl_path_vel_profile *v, double tau)
+{
+    assert(v);
+    tau = clamp01(tau);
+    if (v->kind == ARMCTL_PATH_VEL_LINEAR)
+        return tau;
+    /* (e^(-h (tau-1)^2) - e^(-h)) / (1 - e^(-h)), h = n^2/2, written with
+     * expm1 so that it stays accurate for small n:
+     * numerator = e^(-h) expm1(h tau (2 - tau)), denominator = -expm1(-h). */
+    double h = 0.5 * v->n_sigma * v->n_sigma;
+    return exp(-h) * expm1(h * tau * (2.0 - tau)) / -expm1(-h);
+}
+
+double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double tau)
+{
+    assert(v);
+    tau = clamp01(tau);
+    if (v->kind == ARMCTL_PATH_VEL_LINEAR)
+        return 0.5 * tau * tau;
+    /* int_0^tau e^(-n^2 (u-1)^2 / 2) du = sqrt(pi/2)/n (erf(n/sqrt2) - erf(n(1-tau)/sqrt2)) */
+    double n = v->n_sigma, h = 0.5 * n * n;
+    double gauss = sqrt(PATH_PI / 2.0) / n * (erf(n / PATH_SQRT2) - erf(n * (1.0 - tau) / PATH_SQRT2));
+    return (gauss - exp(-h) * tau) / -expm1(-h);
+}
+
+double armctl_path_vel_ramp_time(const armctl_path_vel_profile *v, double v0, double v1)
+{
+    assert(v);
+    return fabs(v1 - v0) / v->acceleration;
+}
+
+double armctl_path_vel_ramp_distance(const armctl_path_vel_profile *v, double v0, double v1)
+{
+    assert(v);
+    double lo = v0 < v1 ? v0 : v1;
+    return armctl_path_vel_ramp_time(v, v0, v1) * (lo + fabs(v1 - v0) * v->shape_mean);
+}
+
+int armctl_path_vel_ramp(const armctl_path_vel_profile *v, double v0, double v1,
+                         double out[], size_t cap, int *n)
+{
+    assert(v && n && (out || cap == 0));
+    *n = 0;
+    if (!isfinite(v0) || !isfinite(v1))
+        return ARMCTL_ENONFINITE;
+    if (v0 < 0.0 || v1 < 0.0)
+        return ARMCTL_EINVAL;
+    /* n = int(T/dt) as abr_control; the 1e-9 guards T/dt = 999.9999999999 */
+    double steps = armctl_path_vel_ramp_time(v, v0, v1) / v->dt;
+    if (steps + 1e-9 >= 2147483647.0)
+        return ARMCTL_ESIZE;
+    int count = (int)floor(steps + 1e-9);
+    *n = count;
+    for (int k = 0; k < count && (size_t)k < cap; k++) {
+        double tau = count == 1 ? 1.0 : (double)k / (double)(count - 1);
+        out[k] = v1 >= v0 ? v0 + (v1 - v0) * armctl_path_vel_shape(v, tau)
+                          : v1 + (v0 - v1) * armctl_path_vel_shape(v, 1.0 - tau);
+    }
+    return ARMCTL_OK;
+}

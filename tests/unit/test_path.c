@@ -1,0 +1,435 @@
+/* Unit tests of armctl_path (planner) and its profiles: analytic cases,
+ * closed forms checked against quadrature, exact endpoints, error statuses,
+ * and that init/generate/next/sample never touch the heap. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "armctl/path.h"
+#include "armctl/rot.h"
+#include "alloc_count.h"
+
+/* |a - b| <= tol, printing both values on failure (cmocka 1.1 has no double assert). */
+#define assert_near(a, b, tol) do { double a_ = (a), b_ = (b); \
+        if (!(fabs(a_ - b_) <= (tol))) \
+            fail_msg("%s = %.17g, expected %.17g +- %g", #a, a_, b_, (double)(tol)); } while (0)
+
+#define NS 1000
+static double mem_[NS * 4];   /* planner table; test-only static storage */
+
+static double dist3(const double *a, const double *b)
+{
+    double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+    return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+}
+
+static void test_pos_profiles(void **state)
+{
+    (void)state;
+    armctl_path_pos_profile p;
+    double out[3];
+    assert_int_equal(armctl_path_pos_linear(&p, 10), ARMCTL_OK);
+    assert_int_equal(armctl_path_pos_step(&p, 0.3, out), ARMCTL_OK);
+    assert_true(out[0] == 0.3 && out[1] == 0.3 && out[2] == 0.3);
+    assert_int_equal(armctl_path_pos_step(&p, 1.5, out), ARMCTL_EINVAL);
+    assert_int_equal(armctl_path_pos_step(&p, NAN, out), ARMCTL_ENONFINITE);
+    assert_int_equal(armctl_path_pos_linear(&p, 1), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "n_sample_points");
+
+    /* SinCurve: cycles 2 -> c' = 5; caller's array untouched */
+    double cyc[3] = { 2.0, 1.0, 3.0 };
+    assert_int_equal(armctl_path_pos_sin(&p, "xz", cyc, 100), ARMCTL_OK);
+    assert_true(cyc[0] == 2.0 && cyc[1] == 1.0 && cyc[2] == 3.0);
+    assert_int_equal(armctl_path_pos_step(&p, 0.5, out), ARMCTL_OK);
+    assert_near(out[0], sin(5.0 * 0.5 * 3.14159265358979323846 / 2.0), 1e-15);
+    assert_near(out[1], 0.5, 0.0);
+    assert_near(out[2], sin(9.0 * 0.5 * 3.14159265358979323846 / 2.0), 1e-15);
+    double bad[3] = { 1.5, 1.0, 1.0 };
+    assert_int_equal(armctl_path_pos_sin(&p, "x", bad, 100), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "cycles");
+    assert_int_equal(armctl_path_pos_sin(&p, "xx", cyc, 100), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "axes");
+    assert_int_equal(armctl_path_pos_sin(&p, "q", cyc, 100), ARMCTL_EINVAL);
+
+    /* Ellipse: the reference value step(0.25), b = 0.5, plane xy */
+    assert_int_equal(armctl_path_pos_ellipse(&p, 0.5, "xy", 100), ARMCTL_OK);
+    assert_int_equal(armctl_path_pos_step(&p, 0.25, out), ARMCTL_OK);
+    assert_near(out[0], 0.25 - 0.5 * sqrt(0.75), 1e-15);
+    assert_near(out[0], -0.1830127, 1e-7);
+    assert_near(out[1], 0.6830127, 1e-7);
+    assert_near(out[2], 0.25, 0.0);
+    assert_int_equal(armctl_path_pos_ellipse(&p, 0.5, "xx", 100), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "plane");
+    assert_int_equal(armctl_path_pos_ellipse(&p, INFINITY, "xy", 100), ARMCTL_ENONFINITE);
+
+    /* FromPoints: linear between points */
+    const double tt[3] = { 0.0, 0.5, 1.0 };
+    const double pts[9] = { 0, 0, 0, 0.2, 0.8, 0.4, 1, 1, 1 };
+    assert_int_equal(armctl_path_pos_points(&p, tt, pts, 3, 50), ARMCTL_OK);
+    assert_int_equal(armctl_path_pos_step(&p, 0.25, out), ARMCTL_OK);
+    assert_near(out[0], 0.1, 1e-15);
+    assert_near(out[1], 0.4, 1e-15);
+    assert_near(out[2], 0.2, 1e-15);
+    const double tbad[3] = { 0.0, 0.5, 0.5 };
+    assert_int_equal(armctl_path_pos_points(&p, tbad, pts, 3, 50), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "x");
+    const double pbad[9] = { 0, 0, 0, 0.2, 0.8, 0.4, 1, 1, 0.9 };
+    assert_int_equal(armctl_path_pos_points(&p, tt, pbad, 3, 50), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "y");
+}
+
+static void half_step(void *user, double t, double out[3])
+{
+    (void)user;
+    out[0] = out[1] = out[2] = 0.5 * t;   /* breaks step(1) = 1 */
+}
+
+static void square_step(void *user, double t, double out[3])
+{
+    int *calls = user;
+    ++*calls;
+    out[0] = t * t;
+    out[1] = t;
+    out[2] = sqrt(t);
+}
+
+static void test_user_profile(void **state)
+{
+    (void)state;
+    armctl_path_pos_profile p;
+    int calls = 0;
+    assert_int_equal(armctl_path_pos_user(&p, half_step, NULL, 100), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "step");
+    assert_int_equal(armctl_path_pos_user(&p, square_step, &calls, 100), ARMCTL_OK);
+    assert_int_equal(calls, 2);   /* the contract check */
+}
+
+/* Simpson's rule, n even. */
+static double simpson(const armctl_path_vel_profile *v, double a, double b, int n)
+{
+    double h = (b - a) / n, s = armctl_path_vel_shape(v, a) + armctl_path_vel_shape(v, b);
+    for (int i = 1; i < n; i++)
+        s += (i % 2 ? 4.0 : 2.0) * armctl_path_vel_shape(v, a + i * h);
+    return s * h / 3.0;
+}
+
+static void test_vel_profiles(void **state)
+{
+    (void)state;
+    armctl_path_vel_profile g, l;
+    static double ramp[2000];
+    int n;
+    assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 1.0, 3.0), ARMCTL_OK);
+    assert_int_equal(armctl_path_vel_linear(&l, 1e-3, 1.0), ARMCTL_OK);
+
+    assert_int_equal(armctl_path_vel_ramp(&g, 0.0, 1.0, ramp, 2000, &n), ARMCTL_OK);
+    assert_int_equal(n, 1000);
+    double sum = 0.0;
+    for (int k = 0; k < n; k++)
+        sum += ramp[k] * 1e-3;
+    assert_near(sum, 0.41018, 5e-6);   /* abr_control's verified value */
+    assert_near(ramp[0], 0.0, 1e-15);
+    assert_near(ramp[n - 1], 1.0, 1e-15);
+
+    assert_int_equal(armctl_path_vel_ramp(&l, 0.0, 1.0, ramp, 2000, &n), ARMCTL_OK);
+    assert_int_equal(n, 1000);
+    sum = 0.0;
+    for (int k = 0; k < n; k++)
+        sum += ramp[k] * 1e-3;
+    assert_near(sum, 0.5, 1e-12);
+
+    /* v0 == v1: a zero-length ramp, no division by zero */
+    assert_int_equal(armctl_path_vel_ramp(&g, 0.7, 0.7, ramp, 2000, &n), ARMCTL_OK);
+    assert_int_equal(n, 0);
+    /* size query */
+    assert_int_equal(armctl_path_vel_ramp(&g, 0.2, 0.7, NULL, 0, &n), ARMCTL_OK);
+    assert_int_equal(n, 500);
+    assert_int_equal(armctl_path_vel_ramp(&g, -0.2, 0.7, NULL, 0, &n), ARMCTL_EINVAL);
+    assert_int_equal(armctl_path_vel_ramp(&g, NAN, 0.7, NULL, 0, &n), ARMCTL_ENONFINITE);
+
+    /* closed-form integrals against quadrature */
+    for (double tau = 0.0; tau <= 1.0; tau += 0.125) {
+        assert_near(armctl_path_vel_shape_integral(&g, tau), simpson(&g, 0.0, tau, 2000), 1e-12);
+        assert_near(armctl_path_vel_shape_integral(&l, tau), 0.5 * tau * tau, 1e-15);
+    }
+    assert_near(g.shape_mean, 0.41009018, 1e-8);
+    /* peak acceleration of the Gaussian ramp is 1.84 a for n_sigma = 3 */
+    double peak = 0.0;
+    for (int i = 0; i < 100000; i++) {
+        double tau = i / 100000.0, h = 1e-6;
+        double acc = (armctl_path_vel_shape(&g, tau + h) - armctl_path_vel_shape(&g, tau)) / h;
+        peak = acc > peak ? acc : peak;
+    }
+    assert_near(peak, 3.0 * exp(-0.5) / (1.0 - exp(-4.5)), 1e-5);
+    assert_near(peak, 1.84, 5e-3);
+
+    assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 0.0, 3.0), ARMCTL_EINVAL);
+    assert_string_equal(g.err_arg, "acceleration");
+    assert_int_equal(armctl_path_vel_gaussian(&g, -1e-3, 1.0, 3.0), ARMCTL_EINVAL);
+    assert_string_equal(g.err_arg, "dt");
+    assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 1.0, 0.0), ARMCTL_EINVAL);
+    assert_string_equal(g.err_arg, "n_sigma");
+    assert_int_equal(armctl_path_vel_linear(&l, NAN, 1.0), ARMCTL_ENONFINITE);
+}
+
+static void make_planner(armctl_path *p, int gaussian, const char *axes)
+{
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    assert_int_equal(armctl_path_pos_linear(&pos, 10), ARMCTL_OK);
+    if (gaussian)
+        assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, 1.0, 3.0), ARMCTL_OK);
+    else
+        assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, 1.0), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(p, &pos, &vel, axes, mem_, sizeof mem_), ARMCTL_OK);
+}
+
+static void test_linear_reach(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    double row[12];
+    make_planner(&p, 0, NULL);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.05;   /* abr_control: 0.2 m/s after a 0.1 m/s search, misses the end */
+    r.max_velocity = 1.0;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    /* v^2 = a L (linear ramps, zero end speeds) */
+    assert_near(armctl_path_cruise_velocity(&p), sqrt(0.05), 1e-14);
+    assert_near(armctl_path_time_to_converge(&p), 2.0 * sqrt(0.05), 1e-14);
+    assert_int_equal(armctl_path_row_len(&p), 6);
+    int n = armctl_path_n_timesteps(&p);
+    assert_int_equal(n, (int)ceil(2.0 * sqrt(0.05) / 1e-3) + 1);
+    double last[6] = { 0 }, vmax = 0.0;
+    for (int k = 0; k < n + 5; k++) {
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+        double sp = sqrt(row[3] * row[3] + row[4] * row[4] + row[5] * row[5]);
+        vmax = sp > vmax ? sp : vmax;
+        assert_true(fabs(row[1]) <= 1e-15 && fabs(row[2]) <= 1e-15);
+        memcpy(last, row, sizeof last);
+    }
+    assert_true(vmax <= sqrt(0.05) + 1e-12);
+    assert_true(last[0] == 0.05 && last[1] == 0.0 && last[2] == 0.0);   /* exactly the target */
+    assert_near(last[3], 0.0, 1e-15);
+}
+
+static void test_cruise_and_antiparallel(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    double row[6];
+    make_planner(&p, 1, "sxyz");
+    armctl_path_request_default(&r);
+    for (int i = 0; i < 3; i++) {
+        r.start_position[i] = 0.3;
+        r.target_position[i] = 0.3 - 0.4;   /* direction exactly -(1,1,1)/sqrt3 */
+    }
+    r.max_velocity = 2.0;
+    r.start_velocity = 0.1;
+    r.target_velocity = 0.3;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    double L = 0.4 * sqrt(3.0), I = p.vel.shape_mean, vc = armctl_path_cruise_velocity(&p);
+    /* the ramps alone cover L at the chosen cruise speed */
+    double d = (vc - 0.1) * (0.1 + (vc - 0.1) * I) + (vc - 0.3) * (0.3 + (vc - 0.3) * I);
+    assert_true(vc < 2.0);
+    assert_near(d, L, 1e-12);
+    int n = armctl_path_n_timesteps(&p);
+    assert_int_equal(armctl_path_sample(&p, 0.0, row), ARMCTL_OK);
+    assert_near(sqrt(row[3] * row[3] + row[4] * row[4] + row[5] * row[5]), 0.1, 1e-14);
+    for (int k = 0; k < n; k++) {
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+        for (int i = 0; i < 3; i++) {
+            assert_false(isnan(row[i]));
+            assert_near(row[i], row[0], 1e-12);   /* on the diagonal line */
+        }
+    }
+    assert_true(dist3(row, r.target_position) == 0.0);
+    assert_near(sqrt(row[3] * row[3] + row[4] * row[4] + row[5] * row[5]), 0.3, 1e-14);
+}
+
+static void test_reorientation(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    double row[12], q[4], qt[4];
+    make_planner(&p, 1, NULL);
+    armctl_path_request_default(&r);
+    r.orientation = ARMCTL_PATH_ORIENT_EULER;
+    memset(r.start_orientation, 0, sizeof r.start_orientation);
+    memset(r.target_orientation, 0, sizeof r.target_orientation);
+    r.target_orientation[2] = 1.5707963267948966;   /* Euler rxyz (0,0,0) -> (0,0,pi/2) */
+    r.max_velocity = 1.0;   /* rad/s */
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    assert_int_equal(armctl_path_row_len(&p), 12);
+    assert_true(p.pure_rot);
+    int n = armctl_path_n_timesteps(&p);
+    double prev = 10.0, integ = 0.0;
+    assert_int_equal(armctl_rot_euler_to_quat(r.target_orientation, 0 + p.axes, qt), ARMCTL_OK);
+    for (int k = 0; k < n; k++) {
+        double t = armctl_path_row_time(&p, k), tn = armctl_path_row_time(&p, k + 1);
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+        assert_true(row[0] == 0.0 && row[3] == 0.0);
+        assert_int_equal(armctl_path_sample_quat(&p, t, q), ARMCTL_OK);
+        double ang = armctl_rot_quat_angle(q, qt);
+        assert_true(ang <= prev + 1e-15);
+        prev = ang;
+        assert_true(fabs(row[11]) <= 1.0 + 1e-12);
+        if (k < n - 1) {
+            double nx[12];
+            assert_int_equal(armctl_path_sample(&p, tn, nx), ARMCTL_OK);
+            integ += 0.5 * (row[11] + nx[11]) * (tn - t);   /* trapezoid of omega_z */
+        }
+    }
+    assert_near(prev, 0.0, 1e-12);
+    assert_near(row[8], 1.5707963267948966, 1e-12);
+    assert_near(integ, 1.5707963267948966, 1e-6);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    make_planner(&p, 0, NULL);
+    armctl_path_request_default(&r);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_EINVAL);   /* zero distance */
+    assert_string_equal(p.err_arg, "target_position");
+    r.target_position[1] = 0.2;
+    r.max_velocity = 0.0;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "max_velocity");
+    r.max_velocity = 1.0;
+    r.start_velocity = 1.5;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "start_velocity");
+    r.start_velocity = 0.0;
+    r.target_velocity = 1.5;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "target_velocity");
+    r.target_velocity = 1.0;   /* 0 -> 1 m/s needs 0.5 m at 1 m/s^2, the path is 0.2 m */
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "target_velocity");
+    r.target_velocity = 0.0;
+    r.start_position[2] = NAN;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ENONFINITE);
+    assert_string_equal(p.err_arg, "start_position");
+    r.start_position[2] = 0.0;
+    r.orientation = ARMCTL_PATH_ORIENT_QUAT;
+    double qbad[4] = { 1.0, 2e-3, 0.0, 0.0 };   /* |q| - 1 = 2e-6 */
+    memcpy(r.target_orientation, qbad, sizeof qbad);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "target_orientation");
+    double row[12];
+    assert_int_equal(armctl_path_next(&p, row), ARMCTL_ESTATE);
+    assert_int_equal(armctl_path_n_timesteps(&p), 0);
+
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    armctl_path_pos_linear(&pos, 10);
+    armctl_path_vel_linear(&vel, 1e-3, 1.0);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, "rxyy", mem_, sizeof mem_), ARMCTL_EINVAL);
+    assert_string_equal(p.err_arg, "axes");
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, 10), ARMCTL_ESIZE);
+}
+
+static void test_sample_matches_next_and_write(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    static double buf[3000 * 12];
+    double row[12], s[12];
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    assert_int_equal(armctl_path_pos_ellipse(&pos, 0.5, "xz", NS), ARMCTL_OK);
+    assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, 2.0, 3.0), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, "rzyx", mem_, sizeof mem_), ARMCTL_OK);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.3;
+    r.target_position[1] = -0.2;
+    r.target_position[2] = 0.4;
+    r.max_velocity = 0.5;
+    r.orientation = ARMCTL_PATH_ORIENT_QUAT;
+    double qt[4] = { 0.5, 0.5, -0.5, 0.5 };
+    memcpy(r.target_orientation, qt, sizeof qt);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    int n = armctl_path_n_timesteps(&p);
+    assert_true(n < 3000);
+    assert_int_equal(armctl_path_write(&p, buf, (size_t)n - 1), ARMCTL_ESIZE);
+    assert_int_equal(armctl_path_write(&p, buf, 3000), ARMCTL_OK);
+    for (int k = 0; k < n; k++) {
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+        assert_int_equal(armctl_path_sample(&p, armctl_path_row_time(&p, k), s), ARMCTL_OK);
+        assert_memory_equal(row, s, sizeof row);
+        assert_memory_equal(row, buf + 12 * k, sizeof row);
+    }
+    assert_true(dist3(row, r.target_position) == 0.0);
+    double q[4];
+    armctl_path_sample_quat(&p, 1e9, q);
+    assert_near(armctl_rot_quat_angle(q, qt), 0.0, 1e-12);
+    /* integrated velocity reproduces the position (the velocity is analytic) */
+    double x[3] = { 0, 0, 0 };
+    for (int k = 0; k + 1 < n; k++) {
+        double dt = armctl_path_row_time(&p, k + 1) - armctl_path_row_time(&p, k);
+        for (int i = 0; i < 3; i++)
+            x[i] += 0.5 * (buf[12 * k + 3 + i] + buf[12 * (k + 1) + 3 + i]) * dt;
+    }
+    assert_true(dist3(x, r.target_position) < 2e-3);
+}
+
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    double row[12];
+    double cyc[3] = { 1, 2, 1 };
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.4;
+    r.target_position[2] = -0.3;
+    r.orientation = ARMCTL_PATH_ORIENT_EULER;
+    r.target_orientation[0] = 0.3;
+    r.target_orientation[1] = -0.2;
+    alloc_count_reset();
+    assert_int_equal(armctl_path_pos_sin(&pos, "y", cyc, NS), ARMCTL_OK);
+    assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, 1.0, 3.0), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, "rxyz", mem_, sizeof mem_), ARMCTL_OK);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    int n = armctl_path_n_timesteps(&p);
+    for (int k = 0; k < n; k++)
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+    for (int k = 0; k < 100; k++)
+        assert_int_equal(armctl_path_sample(&p, 0.0137 * k, row), ARMCTL_OK);
+    long allocs = alloc_count();
+    assert_int_equal(allocs, 0);
+    /* the counter itself sees this binary's allocations */
+    alloc_count_reset();
+    void *volatile m = malloc(8);
+    free(m);
+    assert_int_equal(alloc_count(), 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pos_profiles),
+        cmocka_unit_test(test_user_profile),
+        cmocka_unit_test(test_vel_profiles),
+        cmocka_unit_test(test_linear_reach),
+        cmocka_unit_test(test_cruise_and_antiparallel),
+        cmocka_unit_test(test_reorientation),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_sample_matches_next_and_write),
+        cmocka_unit_test(test_no_allocation),
+    };
+    return cmocka_run_group_tests_name("path", tests, NULL, NULL);
+}
