@@ -323,6 +323,7 @@ static void test_bad_input(void **state)
     r.start_position[2] = 0.0;
     r.orientation = ARMCTL_PATH_ORIENT_QUAT;
     double qbad[4] = { 1.0, 2e-3, 0.0, 0.0 };   /* |q| - 1 = 2e-6 */
+    r.start_orientation[0] = 1.0;
     memcpy(r.target_orientation, qbad, sizeof qbad);
     assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_EINVAL);
     assert_string_equal(p.err_arg, "target_orientation");
@@ -358,6 +359,7 @@ static void test_sample_matches_next_and_write(void **state)
     r.max_velocity = 0.5;
     r.orientation = ARMCTL_PATH_ORIENT_QUAT;
     double qt[4] = { 0.5, 0.5, -0.5, 0.5 };
+    r.start_orientation[0] = 1.0;
     memcpy(r.target_orientation, qt, sizeof qt);
     assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
     int n = armctl_path_n_timesteps(&p);
