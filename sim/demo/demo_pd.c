@@ -191,6 +191,8 @@ static void simulate(const mjModel *m, mjData *d, int ee_site, const demo_option
                 res->max_tau = fabs(u[i]);
         }
         mj_step(m, d);
+        /* mj_step computed positions before integrating: site_xpos is the
+         * EE at time k dt (the state the controller just saw). */
         if (res->ntrace < NTRACE &&
             (k + 1) == lround((res->ntrace + 1) * TRACE_DT / m->opt.timestep)) {
             memcpy(res->trace[res->ntrace], d->site_xpos + 3 * ee_site, sizeof res->trace[0]);
@@ -201,7 +203,9 @@ static void simulate(const mjModel *m, mjData *d, int ee_site, const demo_option
         if (res->ee0[2] - d->site_xpos[3 * ee_site + 2] > res->max_drop)
             res->max_drop = res->ee0[2] - d->site_xpos[3 * ee_site + 2];
     }
-    mj_forward(m, d);   /* positions of the final state for the EE read-out */
+    mj_forward(m, d);   /* positions of the final state, time nsteps dt */
+    if (res->ee0[2] - d->site_xpos[3 * ee_site + 2] > res->max_drop)
+        res->max_drop = res->ee0[2] - d->site_xpos[3 * ee_site + 2];
     for (i = 0; i < NDOF; ++i) {
         double e = fabs(demo_wrap_angle(o->q_target[i] - d->qpos[i]));
         res->q[i] = d->qpos[i];
@@ -395,13 +399,17 @@ int main(int argc, char **argv)
            o.q_start[0], o.q_start[1], o.q_target[0], o.q_target[1], o.pd.kp[0], o.pd.kp[1],
            o.pd.kv[0], o.pd.kv[1]);
     printf("PD + gravity comp:   final_joint_error_rad=%.3e tol_rad=%.1e ee_error_m=%.3e "
-           "max_torque_Nm=%.3f final_speed_rad_s=%.2e -> %s\n",
+           "max_torque_Nm=%.3f final_speed_rad_s=%.2e q_final=(%.10f,%.10f) -> %s\n",
            ctl.err, o.tol, dist3(ctl.ee, ee_target), ctl.max_tau,
-           fmax(fabs(ctl.dq[0]), fabs(ctl.dq[1])), converged ? "CONVERGED" : "NOT CONVERGED");
-    printf("PD, no gravity comp: final_joint_error_rad=%.3e ee_error_m=%.3e (sags below the target)\n",
-           nog.err, dist3(nog.ee, ee_target));
-    printf("zero torque (fall):  joint_deviation_rad=%.3f ee_drop_m=%.3f max_ee_drop_m=%.3f\n",
-           fall_dev, fall.ee0[2] - fall.ee[2], fall.max_drop);
+           fmax(fabs(ctl.dq[0]), fabs(ctl.dq[1])), ctl.q[0], ctl.q[1],
+           converged ? "CONVERGED" : "NOT CONVERGED");
+    printf("PD, no gravity comp: final_joint_error_rad=%.3e ee_error_m=%.3e final_speed_rad_s=%.2e "
+           "q_final=(%.10f,%.10f) (gravity pulls it off the target)\n",
+           nog.err, dist3(nog.ee, ee_target), fmax(fabs(nog.dq[0]), fabs(nog.dq[1])), nog.q[0],
+           nog.q[1]);
+    printf("zero torque (fall):  joint_deviation_rad=%.3f ee_drop_m=%.3f max_ee_drop_m=%.3f "
+           "q_final=(%.10f,%.10f)\n",
+           fall_dev, fall.ee0[2] - fall.ee[2], fall.max_drop, fall.q[0], fall.q[1]);
     if (ctl.status != ARMCTL_OK)
         printf("controller error: %s\n", armctl_strerror(ctl.status));
     printf("contacts_max=%d (0 expected)  wall_time_s: simulate_3_runs=%.3f\n",
