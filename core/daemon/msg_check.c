@@ -1,0 +1,307 @@
+/* msg_check: validation of decoded armlcm messages (see msg_check.h).
+ * Checks run from structure to values (enum/kind, joint count, finiteness,
+ * ranges), so the reason reported is the most basic thing wrong. Each check
+ * looks only at the fields the message's kind/mode uses. */
+#include <math.h>
+#include <stdint.h>
+#include "msg_check.h"
+
+/* Status that goes with each reason (msg_check.h table). */
+static int reject(int *reason, int why)
+{
+    if (reason)
+        *reason = why;
+    switch (why) {
+    case ARMCTL_MSG_JOINT_COUNT: return ARMCTL_ESIZE;
+    case ARMCTL_MSG_NONFINITE:   return ARMCTL_ENONFINITE;
+    case ARMCTL_MSG_RANGE:       return ARMCTL_ERANGE;
+    case ARMCTL_MSG_SIZE:
+    case ARMCTL_MSG_FINGERPRINT: return ARMCTL_EDECODE;
+    default:                     return ARMCTL_EINVAL;
+    }
+}
+
+static int accept(int *reason)
+{
+    if (reason)
+        *reason = ARMCTL_MSG_OK;
+    return ARMCTL_OK;
+}
+
+static int all_finite(const double *x, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+static int all_bool(const int8_t *b, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (b[i] != 0 && b[i] != 1)
+            return 0;
+    return 1;
+}
+
+/* n in 1..ARMCTL_NMAX, and == ndof when ndof > 0. */
+static int joint_count_ok(int n, int ndof)
+{
+    if (n < 1 || n > ARMCTL_NMAX)
+        return 0;
+    return ndof <= 0 || n == ndof;
+}
+
+static int quat_ok(const double q[4])
+{
+    double nn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    return fabs(nn - 1.0) <= ARMCTL_MSG_QUAT_TOL;
+}
+
+const char *armctl_msg_reason_name(int reason)
+{
+    switch (reason) {
+    case ARMCTL_MSG_OK:          return "ok";
+    case ARMCTL_MSG_SIZE:        return "size";
+    case ARMCTL_MSG_FINGERPRINT: return "fingerprint";
+    case ARMCTL_MSG_JOINT_COUNT: return "joint_count";
+    case ARMCTL_MSG_NONFINITE:   return "nonfinite";
+    case ARMCTL_MSG_RANGE:       return "range";
+    case ARMCTL_MSG_STALE:       return "stale";
+    case ARMCTL_MSG_INVALID:     return "invalid";
+    case ARMCTL_MSG_ORDER:       return "order";
+    default:                     return "unknown";
+    }
+}
+
+int armctl_msg_check_state(const armlcm_state_t *m, int ndof, int *reason)
+{
+    if (!all_bool(&m->has_tau, 1))
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!joint_count_ok(m->n, ndof))
+        return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+    if (!all_finite(m->q, m->n) || !all_finite(m->dq, m->n) ||
+        (m->has_tau && !all_finite(m->tau, m->n)))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    return accept(reason);
+}
+
+int armctl_msg_check_command(const armlcm_command_t *m, int ndof, int *reason)
+{
+    if (m->mode != ARMLCM_COMMAND_T_MODE_HOLD && m->mode != ARMLCM_COMMAND_T_MODE_TORQUE)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!joint_count_ok(m->n, ndof))
+        return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+    if (m->mode == ARMLCM_COMMAND_T_MODE_TORQUE && !all_finite(m->tau, m->n))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    return accept(reason);
+}
+
+/* Mask, frame and orientation shared by TARGET (task) and PATH.
+ * quats/eulers: the orientations in use (1 for a target, 2 for a path). */
+static int check_task_common(const int8_t ctrlr_dof[6], int32_t ref_frame, const double offset[3],
+                             int orient_repr, int euler_axes,
+                             const double *const quats[], const double *const eulers[], int norient,
+                             int nframes, int *reason)
+{
+    int any = 0, any_orient = 0;
+    if (!all_bool(ctrlr_dof, 6))
+        return reject(reason, ARMCTL_MSG_INVALID);
+    for (int i = 0; i < 6; i++) {
+        any |= ctrlr_dof[i];
+        if (i >= 3)
+            any_orient |= ctrlr_dof[i];
+    }
+    if (!any)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    switch (orient_repr) {
+    case ARMLCM_TARGET_T_ORIENT_NONE:
+        if (any_orient)
+            return reject(reason, ARMCTL_MSG_INVALID);
+        break;
+    case ARMLCM_TARGET_T_ORIENT_QUAT:
+        for (int k = 0; k < norient; k++)
+            if (!all_finite(quats[k], 4))
+                return reject(reason, ARMCTL_MSG_NONFINITE);
+        for (int k = 0; k < norient; k++)
+            if (!quat_ok(quats[k]))
+                return reject(reason, ARMCTL_MSG_RANGE);
+        break;
+    case ARMLCM_TARGET_T_ORIENT_EULER:
+        if (euler_axes < 0 || euler_axes >= ARMCTL_MSG_NAXES)
+            return reject(reason, ARMCTL_MSG_INVALID);
+        for (int k = 0; k < norient; k++)
+            if (!all_finite(eulers[k], 3))
+                return reject(reason, ARMCTL_MSG_NONFINITE);
+        break;
+    default:
+        return reject(reason, ARMCTL_MSG_INVALID);
+    }
+    if (!all_finite(offset, 3))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    if (ref_frame < ARMLCM_TARGET_T_FRAME_EE || (nframes > 0 && ref_frame >= nframes))
+        return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+int armctl_msg_check_target(const armlcm_target_t *m, int ndof, int nframes, int *reason)
+{
+    if (m->kind == ARMLCM_TARGET_T_KIND_JOINT) {
+        if (!joint_count_ok(m->n, ndof))
+            return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+        if (!all_finite(m->q, m->n) || !all_finite(m->dq, m->n))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        return accept(reason);
+    }
+    if (m->kind != ARMLCM_TARGET_T_KIND_TASK)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    {
+        const double *quats[1], *eulers[1];
+        int rc;
+        quats[0] = m->quat;
+        eulers[0] = m->euler;
+        rc = check_task_common(m->ctrlr_dof, m->ref_frame, m->offset, m->orient_repr,
+                               m->euler_axes, quats, eulers, 1, nframes, reason);
+        if (rc)
+            return rc;
+    }
+    if (!all_finite(m->position, 3) || !all_finite(m->velocity, 6))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    return accept(reason);
+}
+
+int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, int *reason)
+{
+    const double *quats[2], *eulers[2];
+    int norient = m->start_from_current ? 1 : 2;  /* the start pose is measured, not sent */
+    int rc;
+
+    if (!all_bool(&m->start_from_current, 1) || !all_bool(m->sin_axes, 3))
+        return reject(reason, ARMCTL_MSG_INVALID);
+    /* the target orientation first, so norient = 1 checks just it */
+    quats[0] = m->target_quat;
+    quats[1] = m->start_quat;
+    eulers[0] = m->target_euler;
+    eulers[1] = m->start_euler;
+    rc = check_task_common(m->ctrlr_dof, m->ref_frame, m->offset, m->orient_repr,
+                           m->euler_axes, quats, eulers, norient, nframes, reason);
+    if (rc)
+        return rc;
+    if (!all_finite(m->target_position, 3) ||
+        (!m->start_from_current && !all_finite(m->start_position, 3)))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+
+    /* speeds */
+    if (!isfinite(m->max_velocity) || !isfinite(m->start_velocity) || !isfinite(m->target_velocity))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    if (!(m->max_velocity > 0) || m->start_velocity < 0 || m->target_velocity < 0 ||
+        m->start_velocity > m->max_velocity || m->target_velocity > m->max_velocity)
+        return reject(reason, ARMCTL_MSG_RANGE);
+
+    /* position profile */
+    switch (m->pos_profile) {
+    case ARMLCM_PATH_REQUEST_T_POS_LINEAR:
+        break;
+    case ARMLCM_PATH_REQUEST_T_POS_SIN_CURVE:
+        if (!all_finite(m->sin_cycles, 3))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        break;
+    case ARMLCM_PATH_REQUEST_T_POS_ELLIPSE:
+        if (m->ellipse_plane[0] < 0 || m->ellipse_plane[0] > 2 || m->ellipse_plane[1] < 0 ||
+            m->ellipse_plane[1] > 2 || m->ellipse_plane[0] == m->ellipse_plane[1])
+            return reject(reason, ARMCTL_MSG_INVALID);
+        if (!isfinite(m->ellipse_stretch))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        break;
+    case ARMLCM_PATH_REQUEST_T_POS_FROM_POINTS:
+        if (m->points_n < 2 || m->points_n > ARMLCM_PATH_REQUEST_T_MAX_POINTS)
+            return reject(reason, ARMCTL_MSG_RANGE);
+        if (!all_finite(m->points_t, m->points_n) || !all_finite(&m->points[0][0], 3 * m->points_n))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        for (int i = 0; i < m->points_n; i++)
+            if (m->points_t[i] < 0 || m->points_t[i] > 1 || (i > 0 && !(m->points_t[i] > m->points_t[i - 1])))
+                return reject(reason, ARMCTL_MSG_RANGE);
+        break;
+    default:
+        return reject(reason, ARMCTL_MSG_INVALID);
+    }
+    if (m->n_sample_points < 2 || m->n_sample_points > ARMLCM_PATH_REQUEST_T_MAX_SAMPLE_POINTS)
+        return reject(reason, ARMCTL_MSG_RANGE);
+
+    /* velocity profile */
+    if (m->vel_profile != ARMLCM_PATH_REQUEST_T_VEL_LINEAR && m->vel_profile != ARMLCM_PATH_REQUEST_T_VEL_GAUSSIAN)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!isfinite(m->acceleration) || !isfinite(m->dt) ||
+        (m->vel_profile == ARMLCM_PATH_REQUEST_T_VEL_GAUSSIAN && !isfinite(m->gauss_n_sigma)))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    if (!(m->acceleration > 0) || !(m->dt > 0) ||
+        (m->vel_profile == ARMLCM_PATH_REQUEST_T_VEL_GAUSSIAN && !(m->gauss_n_sigma > 0)))
+        return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+int armctl_msg_check_gains(const armlcm_gains_t *m, int ndof, int *reason)
+{
+    const double scalars[] = { m->kp, m->ko, m->kv, m->ki, m->vmax[0], m->vmax[1],
+                               m->null_damping_kv, m->null_rest_kp, m->null_rest_kv,
+                               m->joint_kp, m->joint_kv, m->sliding_kd, m->sliding_lambda };
+    const int nscalars = (int)(sizeof scalars / sizeof scalars[0]);
+
+    if (!all_bool(&m->use_vmax, 1))
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!joint_count_ok(m->n, ndof))
+        return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+    if (!all_bool(m->rest_mask, m->n))
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!all_finite(scalars, nscalars) || !all_finite(m->rest_q, m->n))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    for (int i = 0; i < nscalars; i++)
+        if (scalars[i] < 0)
+            return reject(reason, ARMCTL_MSG_RANGE);
+    /* velocity limiting divides by kp and ko (abr_control section 2.1) */
+    if (m->use_vmax && !(m->vmax[0] > 0 && m->vmax[1] > 0 && m->kp > 0 && m->ko > 0 && m->kv > 0))
+        return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+static int controller_ok(int c)
+{
+    return c == ARMLCM_CONTROL_T_CONTROLLER_FLOATING || c == ARMLCM_CONTROL_T_CONTROLLER_OSC ||
+           c == ARMLCM_CONTROL_T_CONTROLLER_JOINT || c == ARMLCM_CONTROL_T_CONTROLLER_SLIDING;
+}
+
+int armctl_msg_check_control(const armlcm_control_t *m, int *reason)
+{
+    switch (m->op) {
+    case ARMLCM_CONTROL_T_OP_STOP:
+    case ARMLCM_CONTROL_T_OP_RESUME:
+    case ARMLCM_CONTROL_T_OP_CLEAR_FAULT:
+    case ARMLCM_CONTROL_T_OP_RESET_INTEGRATOR:
+        return accept(reason);
+    case ARMLCM_CONTROL_T_OP_SWITCH_CONTROLLER:
+        return controller_ok(m->controller) ? accept(reason) : reject(reason, ARMCTL_MSG_INVALID);
+    default:
+        return reject(reason, ARMCTL_MSG_INVALID);
+    }
+}
+
+static int mode_ok(int mode)
+{
+    return mode >= ARMLCM_STATUS_T_MODE_IDLE && mode <= ARMLCM_STATUS_T_MODE_STOPPED;
+}
+
+int armctl_msg_check_status(const armlcm_status_t *m, int *reason)
+{
+    const double stats[] = { m->period_us, m->period_mean_us, m->compute_median_us,
+                             m->compute_max_us, m->jitter_median_us, m->jitter_max_us };
+    if (!mode_ok(m->mode) || !mode_ok(m->prev_mode) || !controller_ok(m->controller) ||
+        m->fault < ARMLCM_STATUS_T_FAULT_NONE || m->fault > ARMLCM_STATUS_T_FAULT_OVERRUN ||
+        m->last_reject_reason < ARMLCM_STATUS_T_REASON_NONE ||
+        m->last_reject_reason > ARMLCM_STATUS_T_REASON_ORDER ||
+        m->last_reject_channel < ARMLCM_STATUS_T_CHANNEL_NONE ||
+        m->last_reject_channel > ARMLCM_STATUS_T_CHANNEL_CONTROL)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!all_finite(stats, (int)(sizeof stats / sizeof stats[0])))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    return accept(reason);
+}
