@@ -13,6 +13,7 @@ import numpy as np
 from armctl import _lib
 
 NMAX = 16
+_ESINGULAR = -3  # ARMCTL_ESINGULAR (core/include/armctl/status.h)
 _P = ctypes.POINTER(ctypes.c_double)
 _I = ctypes.c_int
 _D = ctypes.c_double
@@ -163,14 +164,17 @@ def ldl_solve(A, b):
 
 
 def lu(A):
-    """(P, L, U) with A = P @ L @ U, like scipy.linalg.lu (partial pivoting)."""
+    """(P, L, U) with A = P @ L @ U, like scipy.linalg.lu (partial pivoting).
+    A singular A is factorised too (as scipy does); only size/NaN errors raise."""
     A = _square(A)
     n = A.shape[0]
     LU = np.zeros((n, n))
     piv = (ctypes.c_int * n)()
     sign = ctypes.c_int(0)
     f = cfunc("armctl_la_lu", [_P, _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I)])
-    check_status(f(ptr(A), n, ptr(LU), piv, ctypes.byref(sign)), "lu")
+    rc = f(ptr(A), n, ptr(LU), piv, ctypes.byref(sign))
+    if rc != _ESINGULAR:
+        check_status(rc, "lu")
     L = np.tril(LU, -1) + np.eye(n)
     U = np.triu(LU)
     # piv[i] = original row placed in row i: (P^T A)[i] = A[piv[i]]
