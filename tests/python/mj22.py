@@ -10,6 +10,9 @@ X-macros. The shim is taken from `$ARMCTL_BUILD/tests/python/libmj22shim.so`
 when make has built it and it is newer than the source, otherwise compiled on
 the fly into a per-user cache directory.
 
+Import from another test folder with
+    sys.path.insert(0, os.path.join(ROOT, "tests", "python")); import mj22
+
 API (all arrays are fresh numpy copies; frames in world coordinates; matrices
 row-major as MuJoCo stores them):
 

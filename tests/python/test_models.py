@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 import mj22
-from conftest import MODELS_DIR
+
+MODELS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "sim", "models")
 
 PI = np.pi
 ARMS = ["onejoint", "twojoint", "threejoint", "ur5", "jaco2"]
