@@ -15,8 +15,17 @@ $(DEMO_BIN): $(BUILD)/sim/demo/demo_pd.o $(BUILD)/sim/demo/demo_ctrl.o $(BUILD)/
 $(DEMO_GCHECK): $(BUILD)/sim/demo/demo_gcheck.o $(BUILD)/sim/demo/demo_arm.o
 	$(CC) -o $@ $^ $(MUJOCO_LIBS) -lm
 
-ALL_TARGETS += $(DEMO_BIN) $(DEMO_GCHECK)
+DEMO_BENCH := $(BUILD)/sim/demo_bench
+$(DEMO_BENCH): $(BUILD)/sim/demo/demo_bench.o $(BUILD)/sim/demo/demo_ctrl.o $(BUILD)/sim/demo/demo_arm.o $(BUILD)/sim/render/armsim_render.o $(BUILD)/sim/render/armsim_png.o $(BUILD)/libarmctl.a
+	$(CC) -o $@ $^ $(MUJOCO_LIBS) $(OSMESA_LIBS) -lm
+
+ALL_TARGETS += $(DEMO_BIN) $(DEMO_GCHECK) $(DEMO_BENCH)
 PYTEST_DEPS += $(DEMO_BIN) $(DEMO_GCHECK)
 
 _demo: $(DEMO_BIN)
 	@mkdir -p out && $(DEMO_BIN) sim/models/demo_vertical2.xml out/demo.png
+
+.PHONY: bench_demo
+BENCH_RUNS += bench_demo
+bench_demo: $(DEMO_BENCH)
+	@$(DEMO_BENCH) sim/models/demo_vertical2.xml $(BUILD)/demo_bench.png
