@@ -499,6 +499,9 @@ int armctl_path_write(const armctl_path *p, double out[], size_t n_rows)
     return ARMCTL_OK;
 }
 
+const char *armctl_path_err_arg(const armctl_path *p) { return p->err_arg; }
+const char *armctl_path_pos_err_arg(const armctl_path_pos_profile *p) { return p->err_arg; }
+const char *armctl_path_vel_err_arg(const armctl_path_vel_profile *v) { return v->err_arg; }
 size_t armctl_path_sizeof(void) { return sizeof(armctl_path); }
 size_t armctl_path_pos_profile_sizeof(void) { return sizeof(armctl_path_pos_profile); }
 size_t armctl_path_vel_profile_sizeof(void) { return sizeof(armctl_path_vel_profile); }

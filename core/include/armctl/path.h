@@ -209,6 +209,11 @@ void armctl_path_reset(armctl_path *p);
 int armctl_path_write(const armctl_path *p, double out[] /* n_rows x row_len */, size_t n_rows);
 /* Orientation quaternion [w x y z] at time t (identity-free: requires an orientation plan). */
 int armctl_path_sample_quat(const armctl_path *p, double t, double q[4]);
+/* Name of the bad argument after a failed call (NULL if none), for bindings
+ * that treat the structs as opaque. */
+const char *armctl_path_err_arg(const armctl_path *p);
+const char *armctl_path_pos_err_arg(const armctl_path_pos_profile *p);
+const char *armctl_path_vel_err_arg(const armctl_path_vel_profile *v);
 /* sizeof the structs, for bindings that treat them as opaque. */
 size_t armctl_path_sizeof(void);
 size_t armctl_path_pos_profile_sizeof(void);

@@ -1,0 +1,120 @@
+"""ctypes bindings of the C path planner (core/include/armctl/path.h).
+
+The profile and planner structs are treated as opaque, suitably aligned
+byte blocks whose sizes come from the C (armctl_path_*_sizeof); only the
+plain-data request struct is mirrored here, and its size is checked against
+the C's on first use. Nothing here computes anything: every number comes
+from core/src/path.c and core/src/path_profiles.c.
+"""
+import ctypes
+
+from armctl import _lib
+
+_P = ctypes.POINTER(ctypes.c_double)
+_V = ctypes.c_void_p
+_I = ctypes.c_int
+_D = ctypes.c_double
+_S = ctypes.c_size_t
+_CS = ctypes.c_char_p
+
+ORIENT_NONE, ORIENT_EULER, ORIENT_QUAT = 0, 1, 2
+ANGVEL_EULER_RATES = 1
+
+STEP_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_double, _P)
+
+
+class Request(ctypes.Structure):
+    """Mirror of armctl_path_request."""
+    _fields_ = [
+        ("start_position", _D * 3),
+        ("target_position", _D * 3),
+        ("max_velocity", _D),
+        ("start_velocity", _D),
+        ("target_velocity", _D),
+        ("orientation", _I),
+        ("start_orientation", _D * 4),
+        ("target_orientation", _D * 4),
+        ("flags", ctypes.c_uint),
+    ]
+
+
+_PROTOS = {
+    "armctl_strerror": ([_I], _CS),
+    "armctl_path_sizeof": ([], _S),
+    "armctl_path_pos_profile_sizeof": ([], _S),
+    "armctl_path_vel_profile_sizeof": ([], _S),
+    "armctl_path_request_sizeof": ([], _S),
+    "armctl_path_err_arg": ([_V], _CS),
+    "armctl_path_pos_err_arg": ([_V], _CS),
+    "armctl_path_vel_err_arg": ([_V], _CS),
+    "armctl_path_pos_linear": ([_V, _I], _I),
+    "armctl_path_pos_sin": ([_V, _CS, _P, _I], _I),
+    "armctl_path_pos_ellipse": ([_V, _D, _CS, _I], _I),
+    "armctl_path_pos_points": ([_V, _P, _P, _I, _I], _I),
+    "armctl_path_pos_user": ([_V, STEP_FN, _V, _I], _I),
+    "armctl_path_pos_step": ([_V, _D, _P], _I),
+    "armctl_path_vel_linear": ([_V, _D, _D], _I),
+    "armctl_path_vel_gaussian": ([_V, _D, _D, _D], _I),
+    "armctl_path_vel_shape": ([_V, _D], _D),
+    "armctl_path_vel_shape_integral": ([_V, _D], _D),
+    "armctl_path_vel_ramp_time": ([_V, _D, _D], _D),
+    "armctl_path_vel_ramp_distance": ([_V, _D, _D], _D),
+    "armctl_path_vel_ramp": ([_V, _D, _D, _P, _S, ctypes.POINTER(_I)], _I),
+    "armctl_path_worksize": ([_V], _S),
+    "armctl_path_init": ([_V, _V, _V, _CS, _V, _S], _I),
+    "armctl_path_generate": ([_V, ctypes.POINTER(Request)], _I),
+    "armctl_path_row_len": ([_V], _I),
+    "armctl_path_n_timesteps": ([_V], _I),
+    "armctl_path_time_to_converge": ([_V], _D),
+    "armctl_path_row_time": ([_V, _I], _D),
+    "armctl_path_cruise_velocity": ([_V], _D),
+    "armctl_path_sample": ([_V, _D, _P], _I),
+    "armctl_path_sample_quat": ([_V, _D, _P], _I),
+    "armctl_path_next": ([_V, _P], _I),
+    "armctl_path_reset": ([_V], None),
+    "armctl_path_write": ([_V, _P, _S], _I),
+}
+
+_lib_ready = None
+
+
+def lib():
+    """libarmctl.so with the path prototypes set (once)."""
+    global _lib_ready
+    if _lib_ready is None:
+        L = _lib.lib()
+        for name, (args, res) in _PROTOS.items():
+            f = getattr(L, name)
+            f.argtypes = args
+            f.restype = res
+        if L.armctl_path_request_sizeof() != ctypes.sizeof(Request):
+            raise RuntimeError("armctl: armctl_path_request layout differs from _cpath.Request")
+        _lib_ready = L
+    return _lib_ready
+
+
+def block(nbytes):
+    """Zeroed, 8-byte aligned memory of at least nbytes (a ctypes double array)."""
+    return (ctypes.c_double * max(1, (int(nbytes) + 7) // 8))()
+
+
+def addr(buf):
+    """Address of a ctypes object, for c_void_p parameters."""
+    return ctypes.addressof(buf)
+
+
+def dptr(arr):
+    """double* of a C-contiguous float64 numpy array."""
+    return arr.ctypes.data_as(_P)
+
+
+def strerror(rc):
+    return lib().armctl_strerror(rc).decode()
+
+
+def check(rc, arg, default_arg):
+    """Raise ValueError naming the bad argument (the C's err_arg, else default_arg)."""
+    if rc < 0:
+        name = arg.decode() if arg else default_arg
+        raise ValueError(f"{name}: {strerror(rc)}")
+    return rc
