@@ -233,8 +233,8 @@ static int check_descriptor(const mjModel *m, mjData *d, const demo_options *o)
         return -1;
     }
     mj_resetData(m, d);
-    for (i = 0; i < NDOF; ++i)
-        d->qpos[i] = o->q_start[i] + 0.3;   /* a generic posture, dq = 0 */
+    d->qpos[0] = 0.37;    /* a generic posture (no zero of g), dq = 0 */
+    d->qpos[1] = -0.81;
     mj_forward(m, d);
     demo_vertical2_g(d->qpos, g);
     scale = fabs(d->qfrc_bias[0]) + fabs(d->qfrc_bias[1]) + 1e-300;
@@ -252,11 +252,14 @@ static int check_descriptor(const mjModel *m, mjData *d, const demo_options *o)
 
 /* Render start and end postures of the controlled run side by side into o->png_path. */
 static int render_png(const mjModel *m, mjData *d, const demo_options *o, const run_result *ctl,
-                      const run_result *fall, double nog_err, const double ee_target[3],
+                      const run_result *nog, const run_result *fall, const double ee_target[3],
                       double *render_s)
 {
     armsim_render r;
     armsim_render_marker marks[1 + NTRACE];   /* target ghost, then the fall trace */
+    armsim_render_marker sag[3];              /* ghost arm of the PD run without g(q) */
+    int body1 = mj_name2id(m, mjOBJ_BODY, "link1"), body2 = mj_name2id(m, mjOBJ_BODY, "link2");
+    int ee_site = mj_name2id(m, mjOBJ_SITE, "EE");
     armsim_render_text txt[2];
     unsigned char *frame, *image;
     char top[160], topr[200], bottom[200];
@@ -281,6 +284,8 @@ static int render_png(const mjModel *m, mjData *d, const demo_options *o, const 
     }
     memset(image, 40, (size_t)W * (size_t)h * 3u);   /* dark divider */
 
+    memset(marks, 0, sizeof marks);
+    memset(sag, 0, sizeof sag);
     /* The target EE position as a green ghost. */
     memcpy(marks[0].pos, ee_target, sizeof marks[0].pos);
     marks[0].radius = 0.05;
@@ -297,6 +302,27 @@ static int render_png(const mjModel *m, mjData *d, const demo_options *o, const 
         marks[1 + i].rgba[2] = 0.1f;
         marks[1 + i].rgba[3] = 0.8f;
     }
+
+    /* Ghost of the sagged arm (PD without g): two capsules, from the plant's kinematics. */
+    mj_resetData(m, d);
+    for (i = 0; i < NDOF; ++i)
+        d->qpos[i] = nog->q[i];
+    mj_kinematics(m, d);
+    if (body1 >= 0 && body2 >= 0 && ee_site >= 0) {
+        memcpy(sag[0].pos, d->xpos + 3 * body1, sizeof sag[0].pos);
+        memcpy(sag[0].to, d->xpos + 3 * body2, sizeof sag[0].to);
+        memcpy(sag[1].pos, d->xpos + 3 * body2, sizeof sag[1].pos);
+        memcpy(sag[1].to, d->site_xpos + 3 * ee_site, sizeof sag[1].to);
+        for (i = 0; i < 2; ++i) {
+            sag[i].to_valid = 1;
+            sag[i].radius = 0.02;
+            sag[i].rgba[0] = 0.85f;
+            sag[i].rgba[1] = 0.15f;
+            sag[i].rgba[2] = 0.15f;
+            sag[i].rgba[3] = 0.35f;
+        }
+    }
+    sag[2] = marks[0];   /* the target ghost as well (filled in above) */
 
     /* Panel 1: start posture. */
     mj_resetData(m, d);
@@ -331,8 +357,9 @@ static int render_png(const mjModel *m, mjData *d, const demo_options *o, const 
         snprintf(topr, sizeof topr,
                  "q = (%.2f, %.2f) rad, PD + gravity comp\nq = (%.2f, %.2f) rad\n%.1e rad (tol %.0e)",
                  ctl->q[0], ctl->q[1], o->q_target[0], o->q_target[1], ctl->err, o->tol);
-        snprintf(bottom, sizeof bottom, "without g(q): %.3f rad sag", nog_err);
-        rc = armsim_render_frame(&r, m, d, marks, 1, txt, 2, frame);
+        snprintf(bottom, sizeof bottom, "red ghost: same PD without g(q), sags %.3f rad",
+                 nog->err);
+        rc = armsim_render_frame(&r, m, d, sag, 3, txt, 2, frame);
         if (rc == ARMCTL_OK)
             armsim_render_blit(image, W, h, frame, w, h, w + 4, 0);
     }
@@ -416,7 +443,7 @@ int main(int argc, char **argv)
            ctl.max_ncon > fall.max_ncon ? ctl.max_ncon : fall.max_ncon, sim_s);
 
     if (o.render) {
-        int rc = render_png(m, d, &o, &ctl, &fall, nog.err, ee_target, &render_s);
+        int rc = render_png(m, d, &o, &ctl, &nog, &fall, ee_target, &render_s);
         if (rc != ARMCTL_OK) {
             mj_deleteData(d);
             mj_deleteModel(m);

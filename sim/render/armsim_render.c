@@ -94,9 +94,12 @@ int armsim_render_frame(armsim_render *r, const mjModel *m, mjData *d,
     mjv_updateScene(m, d, &r->opt, NULL, &r->cam, mjCAT_ALL, &r->scn);
     for (i = 0; i < nmark && r->scn.ngeom < r->scn.maxgeom; ++i) {
         mjtNum size[3];
+        const double *a = marks[i].pos, *b = marks[i].to;
         mjvGeom *g = &r->scn.geoms[r->scn.ngeom++];
         size[0] = size[1] = size[2] = marks[i].radius;
-        mjv_initGeom(g, mjGEOM_SPHERE, size, marks[i].pos, eye, marks[i].rgba);
+        mjv_initGeom(g, mjGEOM_SPHERE, size, a, eye, marks[i].rgba);
+        if (marks[i].to_valid)
+            mjv_makeConnector(g, mjGEOM_CAPSULE, marks[i].radius, a[0], a[1], a[2], b[0], b[1], b[2]);
         g->category = mjCAT_DECOR;
     }
 

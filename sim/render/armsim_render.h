@@ -33,9 +33,12 @@ typedef struct armsim_render {
     mjvCamera cam;
 } armsim_render;
 
-/* Extra sphere drawn into the scene (not part of the model), e.g. a target. */
+/* Extra geometry drawn into the scene (not part of the model), e.g. a target:
+ * a sphere at pos, or (to_valid != 0) a capsule from pos to `to`. */
 typedef struct armsim_render_marker {
-    double pos[3];    /* world position, m */
+    double pos[3];    /* world position (sphere centre / capsule start), m */
+    double to[3];     /* capsule end, m; used when to_valid */
+    int to_valid;     /* 0: sphere, 1: capsule pos -> to */
     double radius;    /* m */
     float rgba[4];    /* colour, alpha < 1 for a ghost */
 } armsim_render_marker;
