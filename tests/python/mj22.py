@@ -85,7 +85,7 @@ def _mujoco():
         lib.mj_name2id.argtypes = [P, I, ctypes.c_char_p]
         lib.mj_id2name.restype = ctypes.c_char_p
         lib.mj_id2name.argtypes = [P, I, I]
-        lib.mj_fullM.argtypes = [P, D, P]
+        lib.mj_fullM.argtypes = [P, D, D]
         lib.mj_jac.argtypes = [P, P, D, D, D, I]
         lib.mj_version.restype = I
         _libs["mj"] = lib
@@ -158,6 +158,8 @@ class Model:
             self.warnings += err.value.decode(errors="replace")
         self._m = ctypes.c_void_p(m)
         self._d = ctypes.c_void_p(self._mj.mj_makeData(self._m))
+        self._views = {}
+        self._ids = {}
         for n in ("nq", "nv", "nu", "nbody", "njnt", "nsite", "ngeom", "nkey"):
             setattr(self, n, self.size(n))
 
@@ -176,8 +178,15 @@ class Model:
             raise MjError("no mjModel size " + name)
         return v
 
-    def field(self, name):
-        """Copy of the mjModel or mjData array field `name`, shape (nr, nc)."""
+    def _view(self, name):
+        """numpy view (no copy) of an mjModel/mjData array field, shape (nr, nc).
+
+        MuJoCo allocates every array once per mjModel/mjData, so the address
+        found by the shim stays valid for this object's lifetime; the views
+        are cached, which keeps per-call overhead to a dict lookup."""
+        v = self._views.get(name)
+        if v is not None:
+            return v
         k, r, c, p = ctypes.c_int(), ctypes.c_int(), ctypes.c_int(), ctypes.c_void_p()
         if self._sh.mj22_field(self._m, self._d, name.encode(), ctypes.byref(k),
                                ctypes.byref(r), ctypes.byref(c), ctypes.byref(p)) != 0:
@@ -185,25 +194,30 @@ class Model:
         if k.value not in _KIND_CTYPE:
             raise MjError("field %s has a struct type" % name)
         n = r.value * c.value
-        if n == 0:
-            return np.zeros((r.value, c.value))
-        arr = (_KIND_CTYPE[k.value] * n).from_address(p.value)
         if k.value == 4:
-            return bytes(arr)
-        return np.array(np.ctypeslib.as_array(arr)).reshape(r.value, c.value)
+            v = bytes((ctypes.c_char * n).from_address(p.value)) if n else b""
+            return v  # names etc.: not cached as a view, copied each time
+        if n == 0:
+            v = np.zeros((r.value, c.value))
+        else:
+            arr = (_KIND_CTYPE[k.value] * n).from_address(p.value)
+            v = np.ctypeslib.as_array(arr).reshape(r.value, c.value)
+        self._views[name] = v
+        return v
+
+    def field(self, name):
+        """Copy of the mjModel or mjData array field `name`, shape (nr, nc)
+        (bytes for char fields such as `names`)."""
+        v = self._view(name)
+        return v if isinstance(v, bytes) else v.copy()
 
     def _set(self, name, values):
         """Write values into an mjtNum array field (qpos, qvel, ctrl, ...)."""
-        k, r, c, p = ctypes.c_int(), ctypes.c_int(), ctypes.c_int(), ctypes.c_void_p()
-        if self._sh.mj22_field(self._m, self._d, name.encode(), ctypes.byref(k),
-                               ctypes.byref(r), ctypes.byref(c), ctypes.byref(p)) != 0:
-            raise MjError("no field " + name)
-        assert k.value == 0
-        n = r.value * c.value
-        v = np.ascontiguousarray(values, dtype=float).ravel()
-        if v.size != n:
-            raise ValueError("%s needs %d values, got %d" % (name, n, v.size))
-        ctypes.memmove(p.value, v.ctypes.data, 8 * n)
+        v = self._view(name)
+        vals = np.asarray(values, dtype=float)
+        if vals.size != v.size:
+            raise ValueError("%s needs %d values, got %d" % (name, v.size, vals.size))
+        v.reshape(-1)[:] = vals.reshape(-1)
 
     # ---- names and ids --------------------------------------------------
     def names(self, kind):
@@ -218,18 +232,24 @@ class Model:
         """Integer id of a named object (an int passes through)."""
         if isinstance(name, (int, np.integer)):
             return int(name)
-        i = self._mj.mj_name2id(self._m, _OBJ[kind], name.encode())
-        if i < 0:
-            raise KeyError("%s %r not in %s" % (kind, name, self.path))
+        i = self._ids.get((kind, name))
+        if i is None:
+            i = self._mj.mj_name2id(self._m, _OBJ[kind], name.encode())
+            if i < 0:
+                raise KeyError("%s %r not in %s" % (kind, name, self.path))
+            self._ids[(kind, name)] = i
         return i
 
     # ---- computation ----------------------------------------------------
     def forward(self, q, dq=None):
         """qpos = q (nq), qvel = dq (nv; zero if None), ctrl = 0, then mj_forward."""
         self._set("qpos", q)
-        self._set("qvel", np.zeros(self.nv) if dq is None else dq)
+        if dq is None:
+            self._view("qvel")[:] = 0
+        else:
+            self._set("qvel", dq)
         if self.nu:
-            self._set("ctrl", np.zeros(self.nu))
+            self._view("ctrl")[:] = 0
         self._mj.mj_forward(self._m, self._d)
         return self
 
@@ -252,7 +272,7 @@ class Model:
         return {w: self._sh.mj22_warning_count(self._d, i) for i, w in enumerate(WARNINGS)}
 
     def _row(self, fname, kind, obj, shape):
-        return self.field(fname)[self.id(kind, obj)].reshape(shape)
+        return self._view(fname)[self.id(kind, obj)].reshape(shape).copy()
 
     def xpos(self, body):
         return self._row("xpos", "body", body, (3,))
@@ -283,29 +303,28 @@ class Model:
 
     def jac(self, body, point):
         """(6, nv) Jacobian [jacp; jacr] of a world-frame point moving with `body`."""
-        jp = np.zeros((3, self.nv))
-        jr = np.zeros((3, self.nv))
-        pt = np.ascontiguousarray(point, dtype=float)
-        self._mj.mj_jac(self._m, self._d, _dptr(jp), _dptr(jr), _dptr(pt),
-                        self.id("body", body))
-        return np.vstack([jp, jr])
+        if not hasattr(self, "_jbuf"):
+            self._jbuf = np.zeros((6, self.nv))
+            self._jpt = np.zeros(3)
+            self._jptr = (_dptr(self._jbuf), _dptr(self._jbuf[3:]), _dptr(self._jpt))
+        self._jpt[:] = point
+        jp, jr, pt = self._jptr
+        self._mj.mj_jac(self._m, self._d, jp, jr, pt, self.id("body", body))
+        return self._jbuf.copy()
 
     def jac_site(self, site):
         """(6, nv) Jacobian at a site's origin."""
         s = self.id("site", site)
-        return self.jac(int(self.field("site_bodyid")[s, 0]), self.site_xpos(s))
+        return self.jac(int(self._view("site_bodyid")[s, 0]), self._view("site_xpos")[s])
 
     def fullM(self):
         """(nv, nv) joint-space inertia from mj_fullM (includes dof_armature)."""
         M = np.zeros((self.nv, self.nv))
-        k, r, c, p = ctypes.c_int(), ctypes.c_int(), ctypes.c_int(), ctypes.c_void_p()
-        self._sh.mj22_field(self._m, self._d, b"qM", ctypes.byref(k), ctypes.byref(r),
-                            ctypes.byref(c), ctypes.byref(p))
-        self._mj.mj_fullM(self._m, _dptr(M), p)
+        self._mj.mj_fullM(self._m, _dptr(M), _dptr(self._view("qM")))
         return M
 
     def qfrc_bias(self):
-        return self.field("qfrc_bias").ravel()
+        return self._view("qfrc_bias").ravel().copy()
 
     # ---- model data helpers ----------------------------------------------
     def key_qpos(self, name):
