@@ -27,7 +27,8 @@ int armctl_rot_quat_normalize(const double q[4], double out[4]);
 /* Rotation matrix (row-major 3x3) of q; q is normalised on the fly (a zero q gives I). */
 void armctl_rot_quat_to_mat(const double q[4], double R[9]);
 /* Unit quaternion with w >= 0 of a rotation matrix (Shepperd's branch on the
- * largest of trace and diagonal); ARMCTL_ENONFINITE on NaN/Inf. */
+ * largest of trace and diagonal); ARMCTL_ENONFINITE on NaN/Inf. R is not
+ * checked for orthonormality: other input gives some unit quaternion. */
 int armctl_rot_mat_to_quat(const double R[9], double q[4]);
 /* Parse an axis code ("rxyz", "sxyz", ...) into an opaque id >= 0; ARMCTL_EINVAL if unknown or NULL. */
 int armctl_rot_axes_from_string(const char *code);
