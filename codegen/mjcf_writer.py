@@ -13,10 +13,11 @@ easy to check by eye and fully deterministic:
 - `<compiler angle="radian" inertiafromgeom="false">`: every body carries an
   explicit `<inertial>`, massless links get `mass="0" diaginertia="0 0 0"`,
   so MuJoCo never infers mass from geoms (codegen rejects that),
-- inertia tensors are given in the BODY frame (MuJoCo 2.2 rejects `quat`
-  together with `fullinertia`, so converters rotate tensors themselves);
-  diagonal tensors are written as `diaginertia` (exact), others as
-  `fullinertia="ixx iyy izz ixy ixz iyz"` (MuJoCo diagonalises it),
+- converters give inertia tensors in the BODY frame; a diagonal tensor is
+  written as `diaginertia` (exact), any other as its principal axes
+  (`quat`) and moments (`diaginertia`) from numpy's eigh. Not `fullinertia`:
+  MuJoCo 2.2 diagonalises that itself with relative errors up to ~1e-6
+  (measured), and rejects `quat` next to it,
 - visual geoms never collide (`contype="0" conaffinity="0"`) and, with
   inertiafromgeom false, carry no mass,
 - one `<motor>` per joint, gear 1, named like its joint; `ctrlrange` = the
@@ -201,12 +202,15 @@ def _inertial(inr):
         return '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
     I = np.asarray(inr.inertia, dtype=float)
     I = 0.5 * (I + I.T)
-    s = '<inertial pos="%s" mass="%s"' % (nums(inr.pos), num(inr.mass))
+    s = '<inertial pos="%s"' % nums(inr.pos)
     if I[0, 1] == 0.0 and I[0, 2] == 0.0 and I[1, 2] == 0.0:
-        s += ' diaginertia="%s"/>' % nums([I[0, 0], I[1, 1], I[2, 2]])
-    else:
-        s += ' fullinertia="%s"/>' % nums([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])
-    return s
+        return s + ' mass="%s" diaginertia="%s"/>' % (num(inr.mass), nums([I[0, 0], I[1, 1], I[2, 2]]))
+    # principal axes computed here, not by MuJoCo: 2.2's fullinertia eigensolver
+    # leaves relative errors up to ~1e-6 in the tensor; numpy's eigh ~1e-16
+    ev, V = np.linalg.eigh(I)
+    if np.linalg.det(V) < 0:
+        V[:, 2] = -V[:, 2]
+    return s + ' quat="%s" mass="%s" diaginertia="%s"/>' % (nums(quat_from_mat(V)), num(inr.mass), nums(ev))
 
 
 def _joint(j):

@@ -1,0 +1,285 @@
+"""DH tables (codegen/dh.py) -> MJCF: checked against the DH formulas and MuJoCo 2.2.
+
+References are independent of the converter (tests/codegen/urdf_dh_util.py):
+forward kinematics straight from the standard / modified DH formulas, and M
+and g from COM Jacobians of the table's masses, COMs and inertias.
+Tolerances: frames 1e-12 (absolute, arms of ~1 m); M and g 1e-9 relative to
+max|M| / max|g| (MuJoCo diagonalises full inertias with an iterative
+eigensolver; the diagonal-inertia UR5e matches to ~1e-15).
+"""
+import pathlib
+import subprocess
+import sys
+import tomllib
+
+import numpy as np
+import pytest
+
+import mj22
+import urdf_dh_util as U
+from codegen import convert, dh, sources
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+UR5E = REPO / "sim" / "models" / "ur5e.dh.toml"
+NQ = 20   # random states per arm
+
+
+def load_mj(tmp_path, text, name="model.xml"):
+    p = tmp_path / name
+    p.write_text(text)
+    m = mj22.Model(str(p))
+    assert m.warnings == ""
+    return m, p
+
+
+def check_against_mujoco(table, m, rng, n_states=NQ):
+    """FK of every DH frame and the EE site, M and g: DH formulas vs MuJoCo."""
+    names = [L.get("name", "link%d" % (i + 1)) for i, L in enumerate(table["link"])]
+    n = len(names)
+    assert m.nq == n
+    bodies = U.dh_links(table)
+    dofs_of = [list(range(k + 1)) for k in range(n)]
+    gvec = table.get("gravity", [0, 0, -9.81])
+    for _ in range(n_states):
+        q = rng.uniform(-np.pi, np.pi, n)
+        Ts, Tee, joints = U.dh_fk(table, q)
+        m.forward(q)
+        for nm, T in zip(names, Ts):
+            np.testing.assert_allclose(m.xpos(nm), T[:3, 3], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(m.xmat(nm), T[:3, :3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(m.site_xpos("EE"), Tee[:3, 3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(m.site_xmat("EE"), Tee[:3, :3], rtol=0, atol=1e-12)
+        M = U.mass_matrix(Ts, bodies, joints, dofs_of, n)
+        Mmj = m.fullM()
+        np.testing.assert_allclose(Mmj, M, rtol=0, atol=1e-9 * np.abs(M).max())
+        g = U.gravity(Ts, bodies, joints, dofs_of, n, gvec)
+        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-9 * max(1.0, np.abs(g).max()))
+
+
+def test_ur5e_table_matches_dh_formulas_in_mujoco(tmp_path):
+    table = tomllib.loads(UR5E.read_text())
+    m, _ = load_mj(tmp_path, sources.to_mjcf(UR5E))
+    check_against_mujoco(table, m, np.random.default_rng(1))
+
+
+def test_ur5e_published_numbers():
+    """The shipped table carries UR's published UR5e numbers (the brief's list)."""
+    t = tomllib.loads(UR5E.read_text())
+    L = t["link"]
+    assert [r["d"] for r in L] == [0.1625, 0, 0, 0.1333, 0.0997, 0.0996]
+    assert [r["a"] for r in L] == [0, -0.425, -0.3922, 0, 0, 0]
+    np.testing.assert_allclose([r["alpha"] for r in L], [np.pi / 2, 0, 0, np.pi / 2, -np.pi / 2, 0],
+                               rtol=0, atol=1e-16)
+    assert [r["mass"] for r in L] == [3.761, 8.058, 2.846, 1.37, 1.3, 0.365]
+    assert [r["effort"] for r in L] == [150, 150, 150, 28, 28, 28]
+
+
+def test_ur5e_limits_rest_and_actuators(tmp_path):
+    m, _ = load_mj(tmp_path, sources.to_mjcf(UR5E))
+    t = tomllib.loads(UR5E.read_text())
+    for r in t["link"]:
+        assert m.jnt_limited(r["joint"])
+        np.testing.assert_array_equal(m.jnt_range(r["joint"]), r["limits"])
+        np.testing.assert_array_equal(m.actuator_ctrlrange(r["joint"]), [-r["effort"], r["effort"]])
+        assert m.actuator_joint(r["joint"]) == r["joint"]
+    np.testing.assert_array_equal(m.key_qpos("rest"), t["rest"])
+    assert m.ncon == 0
+
+
+def test_ur5e_xml_regenerates_byte_identical(monkeypatch):
+    """sim/models/ur5e.xml is exactly what `python -m codegen.convert` writes today."""
+    monkeypatch.chdir(REPO)
+    text = convert.render("sim/models/ur5e.dh.toml", "sim/models/ur5e.xml")
+    assert text == (REPO / "sim" / "models" / "ur5e.xml").read_text()
+    assert text.startswith("<!-- Written by: python -m codegen.convert sim/models/ur5e.dh.toml "
+                           "-o sim/models/ur5e.xml -->\n")
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", range(6))
+def test_random_dh_matches_formulas_in_mujoco(tmp_path, convention, seed):
+    text, table = U.random_dh(seed, convention)
+    p = tmp_path / ("rand%d.dh.toml" % seed)
+    p.write_text(text)
+    mjcf = sources.to_mjcf(p)
+    assert mjcf == sources.to_mjcf(p)   # deterministic
+    m, _ = load_mj(tmp_path, mjcf)
+    check_against_mujoco(table, m, np.random.default_rng(seed), n_states=8)
+    # prismatic rows become slide joints
+    jt = m.field("jnt_type").ravel()
+    assert [int(x) for x in jt] == [2 if L["type"] == "prismatic" else 3 for L in table["link"]]
+
+
+def test_twojoint_as_dh_table_matches_shipped_mjcf(tmp_path):
+    """The planar twojoint arm written as a modified-DH table equals sim/models/twojoint.xml."""
+    p = tmp_path / "twojoint.dh.toml"
+    p.write_text("""convention = "modified"
+[[link]]
+name = "link1"
+joint = "joint0"
+a = 0.0
+alpha = 0.0
+d = 0.0
+theta = 0.0
+mass = 1.98
+com = [1.0, 0.0, 0.0]
+inertia = [2.56, 2.56, 2.56, 0.0, 0.0, 0.0]
+effort = 100.0
+[[link]]
+name = "link2"
+joint = "joint1"
+a = 2.0
+alpha = 0.0
+d = 0.0
+theta = 0.0
+mass = 1.32
+com = [0.6, 0.0, 0.0]
+inertia = [0.6336, 0.6336, 0.6336, 0.0, 0.0, 0.0]
+effort = 100.0
+[ee]
+pos = [1.2, 0.0, 0.0]
+""")
+    a, _ = load_mj(tmp_path, sources.to_mjcf(p))
+    b = mj22.Model(str(REPO / "sim" / "models" / "twojoint.xml"))
+    rng = np.random.default_rng(3)
+    for _ in range(NQ):
+        q = rng.uniform(-np.pi, np.pi, 2)
+        a.forward(q)
+        b.forward(q)
+        for body in ("link1", "link2"):
+            np.testing.assert_allclose(a.xpos(body), b.xpos(body), rtol=0, atol=1e-12)
+            np.testing.assert_allclose(a.xmat(body), b.xmat(body), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.site_xpos("EE"), b.site_xpos("EE"), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.fullM(), b.fullM(), rtol=0, atol=1e-12)
+
+
+def test_standard_dh_joint_acts_about_parent_z(tmp_path):
+    """Analytic case: one standard-DH row, alpha = pi/2; the hinge is world z (z_0), so
+    the frame origin sweeps a circle of radius |a| in the plane z = d."""
+    p = tmp_path / "one.dh.toml"
+    p.write_text('convention = "standard"\n[[link]]\na = 0.5\nalpha = 1.5707963267948966\n'
+                 'd = 0.25\ntheta = 0.0\nmass = 1.0\ncom = [0.0, 0.0, 0.0]\n'
+                 'inertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n')
+    m, _ = load_mj(tmp_path, sources.to_mjcf(p))
+    for q in (0.0, 0.7, -2.0):
+        m.forward([q])
+        np.testing.assert_allclose(m.xpos("link1"), [0.5 * np.cos(q), 0.5 * np.sin(q), 0.25], atol=1e-15)
+        np.testing.assert_allclose(m.xaxis("joint1"), [0, 0, 1], atol=1e-15)
+        np.testing.assert_allclose(m.xanchor("joint1"), [0, 0, 0], atol=1e-15)
+
+
+# ------------------------------------------------------------------ via the generator
+def _arms():
+    return pytest.importorskip("armctl.arms")
+
+
+def _same_dynamics(a, b, n, rng, frames, n_states=10):
+    for _ in range(n_states):
+        q = rng.uniform(-np.pi, np.pi, n)
+        dq = rng.normal(0, 2, n)
+        for f in frames:
+            np.testing.assert_allclose(a.T(f, q), b.T(f, q), rtol=0, atol=1e-10)
+            np.testing.assert_allclose(a.J(f, q), b.J(f, q), rtol=0, atol=1e-10)
+        for fn, args in (("M", (q,)), ("g", (q,)), ("Cdq", (q, dq))):
+            ra, rb = getattr(a, fn)(*args), getattr(b, fn)(*args)
+            np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-10 * max(1.0, np.abs(rb).max()))
+
+
+def test_load_dh_equals_load_equivalent_mjcf_ur5e():
+    arms = _arms()
+    a = arms.load(str(UR5E))
+    b = arms.load(str(REPO / "sim" / "models" / "ur5e.xml"))
+    assert a.ndof == b.ndof == 6
+    _same_dynamics(a, b, 6, np.random.default_rng(5), ["EE", "wrist_3_link", "forearm_link"])
+    np.testing.assert_array_equal(np.asarray(a.tau_max), [150, 150, 150, 28, 28, 28])
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", [0, 3, 5])
+def test_load_random_dh_equals_load_equivalent_mjcf(tmp_path, convention, seed):
+    arms = _arms()
+    text, table = U.random_dh(seed, convention)
+    p = tmp_path / ("rdh%d%s.dh.toml" % (seed, convention[0]))
+    p.write_text(text)
+    x = tmp_path / ("rdh%d%s.xml" % (seed, convention[0]))
+    x.write_text(sources.to_mjcf(p))
+    a, b = arms.load(str(p)), arms.load(str(x))
+    _same_dynamics(a, b, len(table["link"]), np.random.default_rng(seed), ["EE", "link1"], n_states=5)
+
+
+# ------------------------------------------------------------------ malformed tables
+GOOD_ROW = {"a": "0.1", "alpha": "0.0", "d": "0.2", "theta": "0.0", "mass": "1.0",
+            "com": "[0.0, 0.0, 0.0]", "inertia": "[0.1, 0.1, 0.1, 0.0, 0.0, 0.0]"}
+
+
+def table_text(top='convention = "standard"', rows=(None,), extra=""):
+    out = [top, extra]
+    for r in rows:
+        row = dict(GOOD_ROW)
+        row.update(r or {})
+        out.append("[[link]]")
+        out += ["%s = %s" % (k, v) for k, v in row.items() if v is not None]
+    return "\n".join(out) + "\n"
+
+
+BAD_TABLES = {
+    "missing_convention": (table_text(top=""), r"missing key 'convention'"),
+    "unknown_convention": (table_text(top='convention = "craig"'), r"convention: unknown convention 'craig'"),
+    "no_links": ('convention = "standard"\n', r"missing \[\[link\]\] rows"),
+    "missing_key": (table_text(rows=(None, {"alpha": None})), r"\[\[link\]\] row 2: missing key 'alpha'"),
+    "unknown_key": (table_text(rows=({"lenght": "1.0"},)), r"\[\[link\]\] row 1: unknown key\(s\) lenght"),
+    "unknown_type": (table_text(rows=({"type": '"ball"'},)), r"row 1 type: unknown joint type 'ball'"),
+    "non_number": (table_text(rows=(None, {"d": '"0.2"'})), r"row 2 d: expected a number, got '0.2'"),
+    "bool_number": (table_text(rows=({"mass": "true"},)), r"row 1 mass: expected a number"),
+    "com_wrong_length": (table_text(rows=({"com": "[0.0, 0.0]"},)), r"row 1 com: expected 3 numbers, got 2"),
+    "inertia_wrong_length": (table_text(rows=({"inertia": "[0.1, 0.1, 0.1]"},)),
+                             r"row 1 inertia: expected 6 numbers, got 3"),
+    "inertia_element_not_number": (table_text(rows=({"inertia": '[0.1, "x", 0.1, 0.0, 0.0, 0.0]'},)),
+                                   r"row 1 inertia\[1\]: expected a number"),
+    "inertia_not_pd": (table_text(rows=({"inertia": "[0.1, -0.1, 0.1, 0.0, 0.0, 0.0]"},)),
+                       r"row 1 inertia: inertia is not positive definite"),
+    "inertia_triangle": (table_text(rows=({"inertia": "[0.1, 0.1, 0.5, 0.0, 0.0, 0.0]"},)),
+                         r"row 1 inertia: inertia violates the triangle inequality"),
+    "mass_zero": (table_text(rows=({"mass": "0.0"},)), r"row 1 mass: mass must be > 0"),
+    "limits_wrong_length": (table_text(rows=({"limits": "[1.0]"},)), r"row 1 limits: expected 2 numbers"),
+    "limits_reversed": (table_text(rows=({"limits": "[1.0, -1.0]"},)), r"row 1 limits: lower limit"),
+    "effort_negative": (table_text(rows=({"effort": "-3.0"},)), r"row 1 effort: must be > 0"),
+    "rest_wrong_length": (table_text(extra="rest = [0.0, 0.0, 0.0]"), r"rest: expected 1 numbers, got 3"),
+    "gravity_wrong_length": (table_text(extra="gravity = [0.0, -9.81]"), r"gravity: expected 3 numbers"),
+    "ee_unknown_key": (table_text() + "[ee]\nposition = [0.0, 0.0, 0.1]\n", r"\[ee\]: unknown key\(s\) position"),
+    "ee_quat_zero": (table_text() + "[ee]\nquat = [0.0, 0.0, 0.0, 0.0]\n", r"\[ee\].quat: quaternion has zero norm"),
+    "duplicate_joint": (table_text(rows=({"joint": '"j"'}, {"joint": '"j"'})), r"row 2 joint: duplicate joint name 'j'"),
+    "not_toml": ("convention = \n", r"not valid TOML"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TABLES))
+def test_malformed_table_names_row_and_key(tmp_path, case):
+    text, pattern = BAD_TABLES[case]
+    p = tmp_path / ("bad_%s.dh.toml" % case)
+    p.write_text(text)
+    with pytest.raises(sources.ModelError, match=pattern) as e:
+        sources.to_mjcf(p)
+    assert str(p) in str(e.value)
+
+
+def test_good_table_text_is_good(tmp_path):
+    """The base of BAD_TABLES converts (so each bad case fails for its one reason)."""
+    p = tmp_path / "good.dh.toml"
+    p.write_text(table_text(rows=(None, None)))
+    load_mj(tmp_path, sources.to_mjcf(p))
+
+
+def test_convert_cli(tmp_path):
+    out = tmp_path / "ur5e.xml"
+    r = subprocess.run([sys.executable, "-m", "codegen.convert", str(UR5E), "--out", str(out)],
+                       cwd=REPO, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert out.read_text().endswith(dh.to_mjcf(UR5E))
+    bad = tmp_path / "bad.dh.toml"
+    bad.write_text(BAD_TABLES["missing_key"][0])
+    r = subprocess.run([sys.executable, "-m", "codegen.convert", str(bad), "-o", str(tmp_path / "x.xml")],
+                       cwd=REPO, capture_output=True, text=True)
+    assert r.returncode == 1
+    assert "row 2: missing key 'alpha'" in r.stderr and str(bad) in r.stderr
+    assert not (tmp_path / "x.xml").exists()
