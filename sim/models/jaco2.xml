@@ -13,16 +13,18 @@
   - joint4's axis is §8.5's (0, -1.9, -1.1), written normalised to full
     precision (0, -0.86542628548112621, -0.50103627054170474): the curved
     wrist's 60-degree tilt lives in that axis, not in a body rotation.
-  - Joint refs: abr_control wrote ref = 3.14 on joints 1 and 2. Here ref =
-    pi exactly: the Jaco2 reports 180 degrees on those joints in the
-    straight-up pose, and 3.14 was a truncation. qpos0 (the pose as written,
-    every link straight up along world z) is [0, pi, pi, 0, 0, 0]; the
-    physical rotation of joints 1 and 2 is (q - pi). Against abr_control's
-    3.14 this moves the EE by up to ~1 mm at the same q.
-  - Torque limits 40, 80, 40, 20, 20, 20 N m (Kinova's actuator ratings
-    for the Jaco2: KA-75+ / KA-58 series).
-  - Joints 0, 3, 4, 5 are continuous (Kinova: unlimited); joints 1, 2 have
-    the ranges of §8.5.
+  - Joint refs: abr_control wrote ref = 3.14 on joints 1 and 2, which is pi
+    rounded: the pose as written (every link straight up along world z) is
+    the one where those joints read 180 degrees. Here ref = pi exactly, so
+    qpos0 = [0, pi, pi, 0, 0, 0] is exactly straight up and the physical
+    rotation of joints 1 and 2 is (q - pi). Against abr_control's 3.14 this
+    moves the EE by up to ~1 mm at the same q (tests/python/test_models.py
+    checks both conventions).
+  - Torque limits 40, 80, 40, 20, 20, 20 N m: the values armctl's issue 3
+    specifies for the Jaco2 (large actuators on joints 0-2, small on 3-5).
+  - Joints 0, 3, 4, 5 are continuous (no range, as in abr_control; the real
+    joints turn through many revolutions); joints 1, 2 have the ranges of
+    §8.5 (50..310 and 19..341 degrees).
   - EE site: the palm, (0, 0, 0.12) in link6, link6's orientation
     (abr_control's EE; a fingertip point would be (0, 0, 0.20222)).
 

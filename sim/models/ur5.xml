@@ -23,8 +23,9 @@
       link1 r 0.06  L 0.12   axis z1      link4 r 0.045 L 0.12 axis z4
       link2 r 0.06  L 0.425  axis x2      link5 r 0.045 L 0.12 axis z5
       link3 r 0.05  L 0.3922 axis x3      link6 r 0.0375 L 0.03 axis z6
-  - Torque limits 150, 150, 150, 28, 28, 28 N m (UR5 joint sizes 3, 3, 3, 1,
-    1, 1); joint ranges +-2 pi (UR's software limits).
+  - Torque limits 150, 150, 150, 28, 28, 28 N m (the values armctl's issue 3
+    specifies; UR's size-3 base/shoulder/elbow and size-1 wrist joints);
+    joint ranges +-2 pi (+-360 degrees, UR's joint limits).
 
   Frame mapping (exact): the world frame IS the DH base frame 0, and the body
   frame of linkI IS the standard-DH frame I for every q:
