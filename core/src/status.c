@@ -13,6 +13,7 @@ const char *armctl_strerror(int status)
     case ARMCTL_ERANGE:     return "ARMCTL_ERANGE: value outside its limit";
     case ARMCTL_EDECODE:    return "ARMCTL_EDECODE: truncated or wrong-fingerprint message";
     case ARMCTL_ESTATE:     return "ARMCTL_ESTATE: not valid in the current state";
+    case ARMCTL_EIO:        return "ARMCTL_EIO: file could not be opened, read or written";
     default:                return "ARMCTL_E?: unknown status";
     }
 }

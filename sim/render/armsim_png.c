@@ -82,11 +82,11 @@ int armsim_png_write_stream(FILE *f, const unsigned char *rgb, int w, int h)
     ihdr[11] = 0;  /* filter method 0 */
     ihdr[12] = 0;  /* no interlace */
     if (fwrite(signature, 1, 8, f) != 8 || write_chunk(f, "IHDR", ihdr, sizeof ihdr) != 0)
-        return ARMCTL_ESTATE;
+        return ARMCTL_EIO;
 
     memset(&zs, 0, sizeof zs);
     if (deflateInit(&zs, 6) != Z_OK)
-        return ARMCTL_ESTATE;
+        return ARMCTL_EIO;
     zs.next_out = out;
     zs.avail_out = PNG_IDAT_CHUNK;
     for (y = 0; y < h && !fail; ++y) {
@@ -107,7 +107,7 @@ int armsim_png_write_stream(FILE *f, const unsigned char *rgb, int w, int h)
     }
     deflateEnd(&zs);
     if (fail || write_chunk(f, "IEND", NULL, 0) != 0 || fflush(f) != 0)
-        return ARMCTL_ESTATE;
+        return ARMCTL_EIO;
     return ARMCTL_OK;
 }
 
@@ -121,9 +121,9 @@ int armsim_png_write(const char *path, const unsigned char *rgb, int w, int h)
         return ARMCTL_EINVAL;
     f = fopen(path, "wb");
     if (f == NULL)
-        return ARMCTL_EINVAL;
+        return ARMCTL_EIO;
     rc = armsim_png_write_stream(f, rgb, w, h);
     if (fclose(f) != 0 && rc == ARMCTL_OK)
-        rc = ARMCTL_ESTATE;
+        rc = ARMCTL_EIO;
     return rc;
 }

@@ -16,12 +16,12 @@
 
 /* Write an RGB image to the open stream `f` as a PNG.
  * rgb: h x w x 3 bytes, top row first. Returns ARMCTL_OK, ARMCTL_EINVAL for a
- * bad size, or ARMCTL_ESTATE if zlib or the stream fails. */
+ * bad size, or ARMCTL_EIO if zlib or the stream fails. */
 int armsim_png_write_stream(FILE *f, const unsigned char *rgb /* h x w x 3 */, int w, int h);
 
 /* Write an RGB image to the file at `path` (created or truncated).
- * Returns ARMCTL_OK, ARMCTL_EINVAL (bad size or path cannot be opened) or
- * ARMCTL_ESTATE (write/zlib failure; the partial file is left in place). */
+ * Returns ARMCTL_OK, ARMCTL_EINVAL (bad size), or
+ * ARMCTL_EIO (path cannot be opened, write/zlib failure; the partial file is left in place). */
 int armsim_png_write(const char *path, const unsigned char *rgb /* h x w x 3 */, int w, int h);
 
 #endif

@@ -181,7 +181,7 @@ static void test_unwritable_path(void **state)
 {
     const unsigned char rgb[3] = {0, 0, 0};
     (void)state;
-    assert_int_equal(armsim_png_write("/nonexistent-dir/x.png", rgb, 1, 1), ARMCTL_EINVAL);
+    assert_int_equal(armsim_png_write("/nonexistent-dir/x.png", rgb, 1, 1), ARMCTL_EIO);
 }
 
 int main(void)

@@ -13,7 +13,7 @@ static void test_names(void **state)
     assert_true(strncmp(armctl_strerror(ARMCTL_EINVAL), "ARMCTL_EINVAL", 13) == 0);
     assert_true(strncmp(armctl_strerror(ARMCTL_ESTATE), "ARMCTL_ESTATE", 13) == 0);
     assert_non_null(armctl_strerror(12345));
-    for (int s = ARMCTL_ESTATE; s <= ARMCTL_OK; s++)
+    for (int s = ARMCTL_EIO; s <= ARMCTL_OK; s++)
         assert_null(strstr(armctl_strerror(s), "unknown"));
 }
 

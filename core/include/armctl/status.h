@@ -16,7 +16,8 @@ typedef enum armctl_status {
     ARMCTL_ENOCONV    = -5,  /* an iteration did not converge */
     ARMCTL_ERANGE     = -6,  /* a value is outside a physical limit (speed, joint range) */
     ARMCTL_EDECODE    = -7,  /* a message buffer is truncated or has the wrong fingerprint */
-    ARMCTL_ESTATE     = -8   /* call not valid in the object's current state */
+    ARMCTL_ESTATE     = -8,  /* call not valid in the object's current state */
+    ARMCTL_EIO        = -9   /* a file could not be opened, read or written (tools only, never in a tick) */
 } armctl_status;
 
 /* Static, human-readable name of a status ("ARMCTL_EINVAL: invalid argument"); never NULL. */
