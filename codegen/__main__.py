@@ -1,0 +1,28 @@
+"""python -m codegen MODEL --name NAME --out DIR [--ee SITE] [--shared]"""
+import argparse
+import sys
+
+from .build import generate
+from .sources import ModelError
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m codegen",
+                                 description="Generate allocation-free C dynamics for an arm model.")
+    ap.add_argument("model", help="model file (MJCF .xml, or any format codegen.sources converts)")
+    ap.add_argument("--name", help="arm name / C prefix (default: file name)")
+    ap.add_argument("--out", default=".", help="output directory")
+    ap.add_argument("--ee", default="EE", help="end-effector site (default EE)")
+    ap.add_argument("--shared", action="store_true", help="also compile DIR/libNAME.so")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    a = ap.parse_args(argv)
+    try:
+        generate(a.model, a.name, a.out, a.ee, a.shared, progress=not a.quiet)
+    except ModelError as e:
+        sys.stderr.write("codegen: error: %s\n" % e)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

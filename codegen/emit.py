@@ -1,0 +1,398 @@
+"""Straight-line C99 from a gen.Model: the arm's header, source and descriptor.
+
+Output is deterministic (fixed emission order, terms sorted by their printed
+text, no timestamps), uses only <math.h> and armctl/model.h, and keeps no
+state: every temporary is a `const double` local. Constants are printed with
+%.17g. Each function computes only the temporaries its outputs need; T/J/dJ
+dispatch on the frame id with one `case` per frame.
+"""
+import math
+import time
+import sys
+
+import symengine as se
+
+from .gen import iszero
+
+VERSION = "armctl-codegen 1.0"
+
+
+def fnum(v):
+    v = float(v)
+    if v == math.inf:
+        return "HUGE_VAL"
+    if v == -math.inf:
+        return "(-HUGE_VAL)"
+    s = "%.17g" % v
+    if not any(ch in s for ch in ".en"):
+        s += ".0"
+    return s
+
+
+class Printer:
+    def __init__(self):
+        self.cache = {}
+
+    def sym(self, s):
+        n = s.name
+        if n.startswith("q_"):
+            return "q[%s]" % n[2:]
+        if n.startswith("dq_"):
+            return "dq[%s]" % n[3:]
+        if n.startswith("o_"):
+            return "offset[%s]" % n[2:]
+        return n
+
+    def __call__(self, e):
+        if e.is_Number:
+            v = float(e)
+            return fnum(v) if v >= 0 else "(" + fnum(v) + ")"
+        if e.is_Symbol:
+            return self.sym(e)
+        if isinstance(e, se.Add):
+            terms = sorted((self.term(a) for a in e.args), key=lambda t: (t[0] is None, t[1]))
+            out = ""
+            for i, (neg, body) in enumerate(terms):
+                if neg is None:       # the constant
+                    v = body
+                    if i == 0:
+                        out += fnum(v) if v >= 0 else "-" + fnum(-v)
+                    else:
+                        out += (" + " + fnum(v)) if v >= 0 else (" - " + fnum(-v))
+                    continue
+                if i == 0:
+                    out += ("-" if neg else "") + body
+                else:
+                    out += (" - " if neg else " + ") + body
+            return out
+        if isinstance(e, se.Mul):
+            neg, body = self.term(e)
+            return ("-" if neg else "") + body
+        if isinstance(e, se.Pow):
+            b, x = e.args
+            if x.is_Integer:
+                k = int(x)
+                bs = self.atom(b)
+                if k == 2:
+                    return "(%s*%s)" % (bs, bs)
+                if k == 3:
+                    return "(%s*%s*%s)" % (bs, bs, bs)
+                if k == -1:
+                    return "(1.0/%s)" % bs
+                if k == -2:
+                    return "(1.0/(%s*%s))" % (bs, bs)
+            return "pow(%s, %s)" % (self(b), self(x))
+        if isinstance(e, se.cos):
+            return "cos(%s)" % self(e.args[0])
+        if isinstance(e, se.sin):
+            return "sin(%s)" % self(e.args[0])
+        raise TypeError("cannot print %r" % (e,))
+
+    def atom(self, e):
+        if isinstance(e, se.Add):
+            return "(" + self(e) + ")"
+        if e.is_Number and float(e) < 0:
+            return "(" + fnum(float(e)) + ")"
+        return self(e)
+
+    def term(self, e):
+        """(negative?, text) of a product; (None, value) for a number."""
+        if e.is_Number:
+            return (None, float(e))
+        if isinstance(e, se.Mul):
+            coef = 1.0
+            facs = []
+            for a in e.args:
+                if a.is_Number:
+                    coef *= float(a)
+                else:
+                    facs.append(self.atom(a))
+            facs.sort()
+            neg = coef < 0
+            c = abs(coef)
+            body = "*".join(facs)
+            if c != 1.0:
+                body = fnum(c) + "*" + body
+            return (neg, body)
+        return (False, self.atom(e))
+
+
+class Emitter:
+    def __init__(self, model, name, source, sha, lumped_note, key=None):
+        self.key = key or sha
+        self.m = model
+        self.name = name
+        self.source = source
+        self.sha = sha
+        self.pr = Printer()
+        self.lumped_note = lumped_note
+
+    # -- a block of temporaries
+    def defs(self, idx, indent):
+        p = self.m.p
+        out = []
+        for i in idx:
+            s, e = p.defs[i]
+            out.append("%sconst double %s = %s;" % (indent, s.name, self.pr(e)))
+        return out
+
+    def assign(self, arr, vals, indent):
+        return ["%s%s[%d] = %s;" % (indent, arr, k, self.pr(v)) for k, v in enumerate(vals)]
+
+    def block(self, outs, indent, exclude=()):
+        idx = self.m.p.needed(outs, exclude)
+        return idx, self.defs(idx, indent)
+
+    # -- per-frame outputs
+    def frame_T(self, fi):
+        _, _, _, R, pt, _ = self.m.frames[fi]
+        z, o = se.Integer(0), se.Integer(1)
+        return [R[0][0], R[0][1], R[0][2], pt[0], R[1][0], R[1][1], R[1][2], pt[1],
+                R[2][0], R[2][1], R[2][2], pt[2], z, z, z, o]
+
+    def frame_R(self, fi):
+        R = self.m.frames[fi][3]
+        return [R[i][j] for i in range(3) for j in range(3)]
+
+    def flatten(self, J):
+        return [x for row in J for x in row]
+
+    def emit(self, progress=True):
+        m = self.m
+        N = self.name
+        n = m.n
+        nf = len(m.frames)
+        c = []
+        c.append("/* %s: arm dynamics generated by %s. Do not edit." % (N, VERSION))
+        c.append(" * Model: %s (sha256 %s)." % (self.source, self.sha))
+        c.append(" * Straight-line code, no heap, no static mutable state, thread-safe. */")
+        c.append("#include <math.h>")
+        c.append('#include "%s.h"' % N)
+        c.append("")
+        c.append("/* J_v[:,j] += J_w[:,j] x r for a point at world offset r from the frame origin. */")
+        c.append("static void %s_shift_(double *J, const double r[3])" % N)
+        c.append("{")
+        c.append("    int j;")
+        c.append("    for (j = 0; j < %d; ++j) {" % n)
+        c.append("        const double wx = J[%d + j], wy = J[%d + j], wz = J[%d + j];" % (3 * n, 4 * n, 5 * n))
+        c.append("        J[j] += wy * r[2] - wz * r[1];")
+        c.append("        J[%d + j] += wz * r[0] - wx * r[2];" % n)
+        c.append("        J[%d + j] += wx * r[1] - wy * r[0];" % (2 * n))
+        c.append("    }")
+        c.append("}")
+        c.append("")
+        c.append("/* dJ_v[:,j] += dJ_w[:,j] x r + J_w[:,j] x (w x r), w = J_w dq (the frame's angular velocity). */")
+        c.append("static void %s_dshift_(double *dJ, const double *Jw, const double *dq, const double r[3])" % N)
+        c.append("{")
+        c.append("    int j;")
+        c.append("    double w[3] = {0.0, 0.0, 0.0}, rd[3];")
+        c.append("    for (j = 0; j < %d; ++j) {" % n)
+        c.append("        w[0] += Jw[j] * dq[j];")
+        c.append("        w[1] += Jw[%d + j] * dq[j];" % n)
+        c.append("        w[2] += Jw[%d + j] * dq[j];" % (2 * n))
+        c.append("    }")
+        c.append("    rd[0] = w[1] * r[2] - w[2] * r[1];")
+        c.append("    rd[1] = w[2] * r[0] - w[0] * r[2];")
+        c.append("    rd[2] = w[0] * r[1] - w[1] * r[0];")
+        c.append("    for (j = 0; j < %d; ++j) {" % n)
+        c.append("        const double ax = dJ[%d + j], ay = dJ[%d + j], az = dJ[%d + j];" % (3 * n, 4 * n, 5 * n))
+        c.append("        const double bx = Jw[j], by = Jw[%d + j], bz = Jw[%d + j];" % (n, 2 * n))
+        c.append("        dJ[j] += ay * r[2] - az * r[1] + by * rd[2] - bz * rd[1];")
+        c.append("        dJ[%d + j] += az * r[0] - ax * r[2] + bz * rd[0] - bx * rd[2];" % n)
+        c.append("        dJ[%d + j] += ax * r[1] - ay * r[0] + bx * rd[1] - by * rd[0];" % (2 * n))
+        c.append("    }")
+        c.append("}")
+        c.append("")
+
+        def rvec(fi, ind):
+            R = self.frame_R(fi)
+            return ["%sdouble r[3];" % ind] + [
+                "%sr[%d] = %s;" % (ind, i, " + ".join("(%s)*offset[%d]" % (self.pr(R[3 * i + k]), k)
+                                                   for k in range(3))) for i in range(3)]
+
+        def timed(label, fn):
+            t0 = time.time()
+            out = fn()
+            if progress:
+                sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (N, label, time.time() - t0))
+            return out
+
+        # T
+        def gen_T():
+            L = ["/* world <- frame transform, 4 x 4 row-major. 0, or -1 for a bad frame. */",
+                 "int %s_T(const double *q, int frame, double *T /* 4 x 4 */)" % N, "{", "    (void)q;",
+                 "    switch (frame) {"]
+            for fi in range(nf):
+                outs = self.frame_T(fi)
+                _, d = self.block(outs, "        ")
+                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
+                L += d + self.assign("T", outs, "        ") + ["        return 0;", "    }"]
+            L += ["    default:", "        return -1;", "    }", "}", ""]
+            return L
+
+        def gen_J():
+            L = ["/* Geometric Jacobian of a point at `offset` (frame coords, NULL = origin), 6 x %d. */" % n,
+                 "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */)" % (N, n),
+                 "{", "    (void)q;", "    switch (frame) {"]
+            for fi in range(nf):
+                outs = self.flatten(m.jacobian(fi))
+                idx, d = self.block(outs, "        ")
+                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
+                L += d + self.assign("J", outs, "        ")
+                L.append("        if (offset) {")
+                _, d2 = self.block(self.frame_R(fi), "            ", idx)
+                L += d2 + rvec(fi, "            ") + ["            %s_shift_(J, r);" % N, "        }"]
+                L += ["        return 0;", "    }"]
+            L += ["    default:", "        return -1;", "    }", "}", ""]
+            return L
+
+        def gen_dJ():
+            L = ["/* Time derivative of J along dq, 6 x %d (same point and layout as J). */" % n,
+                 "int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
+                 "double *dJ /* 6 x %d */)" % (N, n),
+                 "{", "    (void)q;", "    (void)dq;", "    switch (frame) {"]
+            for fi in range(nf):
+                outs = self.flatten(m.jacobian_dot(fi))
+                idx, d = self.block(outs, "        ")
+                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
+                L += d + self.assign("dJ", outs, "        ")
+                L.append("        if (offset) {")
+                jw = self.flatten(m.jacobian(fi)[3:])
+                _, d2 = self.block(self.frame_R(fi) + jw, "            ", idx)
+                L += d2 + ["            double jw[%d];" % (3 * n)] + self.assign("jw", jw, "            ")
+                L += rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
+                L += ["        return 0;", "    }"]
+            L += ["    default:", "        return -1;", "    }", "}", ""]
+            return L
+
+        def simple(fname, sig, arr, outs, doc, params):
+            L = ["/* %s */" % doc, "void %s_%s(%s)" % (N, fname, sig), "{"]
+            L += ["    (void)%s;" % x for x in params]
+            _, d = self.block(outs, "    ")
+            return L + d + self.assign(arr, outs, "    ") + ["}", ""]
+
+        Mflat = self.flatten(m.M)
+        c += timed("T", gen_T)
+        c += timed("J", gen_J)
+        c += timed("M", lambda: simple("M", "const double *q, double *M /* %d x %d */" % (n, n), "M", Mflat,
+                                        "Joint-space inertia, symmetric.", ["q"]))
+        c += timed("g", lambda: simple("g", "const double *q, double *g /* %d */" % n, "g", m.g,
+                                        "Torque holding the arm against gravity (+g = qfrc_bias at dq = 0).",
+                                        ["q"]))
+        c += timed("Cdq", lambda: simple("Cdq", "const double *q, const double *dq, double *c /* %d */" % n,
+                                          "c", m.Cdq, "Coriolis and centripetal torque C(q,dq) dq.",
+                                          ["q", "dq"]))
+        if m.with_derivs:
+            c += timed("dJ", gen_dJ)
+            c += timed("C", lambda: simple("C", "const double *q, const double *dq, double *C /* %d x %d */"
+                                            % (n, n), "C", self.flatten(m.C),
+                                            "Coriolis matrix, Christoffel form: C dq = Cdq, dM/dt - 2C skew.",
+                                            ["q", "dq"]))
+
+        def gen_osc():
+            L = ["/* One OSC step: T, J of frame/offset, M, g, Cdq; shared subexpressions; outputs may be NULL. */",
+                 "int %s_osc_terms(const double *q, const double *dq, int frame, const double *offset," % N,
+                 "    double *T /* 4 x 4 */, double *J /* 6 x %d */, double *M /* %d x %d */," % (n, n, n),
+                 "    double *g /* %d */, double *cdq /* %d */)" % (n, n),
+                 "{", "    (void)q;", "    (void)dq;",
+                 "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
+            base = Mflat + list(m.g)
+            idx, d = self.block(base, "    ")
+            L += d
+            L += ["    if (M) {"] + self.assign("M", Mflat, "        ") + ["    }"]
+            L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
+            _, d2 = self.block(m.Cdq, "        ", idx)
+            L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
+            L += ["    switch (frame) {"]
+            for fi in range(nf):
+                To = self.frame_T(fi)
+                Jo = self.flatten(m.jacobian(fi))
+                idx2, d3 = self.block(To + Jo, "        ", idx)
+                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
+                L += d3
+                L += ["        if (T) {"] + self.assign("T", To, "            ") + ["        }"]
+                L += ["        if (J) {"] + self.assign("J", Jo, "            ")
+                L += ["            if (offset) {"] + rvec(fi, "                ")
+                L += ["                %s_shift_(J, r);" % N, "            }", "        }"]
+                L += ["        break;", "    }"]
+            L += ["    default:", "        break;", "    }", "    return 0;", "}", ""]
+            return L
+
+        c += timed("osc_terms", gen_osc)
+        c += self.descriptor()
+        return "\n".join(c) + "\n", self.header()
+
+    def cstr(self, s):
+        return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+    def descriptor(self):
+        m, N, arm = self.m, self.name, self.m.arm
+        js = arm.joints
+        n = m.n
+
+        def arr(ctype, nm, vals):
+            return "static const %s %s_%s_[%d] = {%s};" % (ctype, N, nm, len(vals), ", ".join(vals))
+
+        L = [arr("char *const", "frame_names", [self.cstr(f[0]) for f in m.frames]),
+             arr("int", "frame_kinds", [str(f[1]) for f in m.frames]),
+             arr("char *const", "joint_names", [self.cstr(j.name) for j in js]),
+             arr("int", "joint_types", ["0" if j.kind == "hinge" else "1" for j in js]),
+             arr("int", "joint_limited", ["1" if j.limited else "0" for j in js]),
+             arr("double", "q_min", [fnum(j.range[0] if j.limited else -math.inf) for j in js]),
+             arr("double", "q_max", [fnum(j.range[1] if j.limited else math.inf) for j in js]),
+             arr("double", "tau_max", [fnum(j.tau_max) for j in js]),
+             arr("double", "q_rest", [fnum(x) for x in arm.q_rest]),
+             arr("double", "armature", [fnum(j.armature) for j in js]),
+             arr("double", "damping", [fnum(j.damping) for j in js]),
+             "",
+             "const armctl_model %s_model = {" % N,
+             "    %s, %s, %s," % (self.cstr(N), self.cstr(self.source), self.cstr(self.key)),
+             "    %d, %d, %d," % (n, len(m.frames), m.ee_frame),
+             "    %s_frame_names_, %s_frame_kinds_," % (N, N),
+             "    %s_joint_names_, %s_joint_types_, %s_joint_limited_," % (N, N, N),
+             "    %s_q_min_, %s_q_max_, %s_tau_max_, %s_q_rest_, %s_armature_, %s_damping_," % ((N,) * 6),
+             "    {%s}," % ", ".join(fnum(x) for x in arm.gravity),
+             "    %s_T, %s_J, %s, %s_M, %s_g, %s, %s_Cdq, %s_osc_terms" % (
+                 N, N, (N + "_dJ") if m.with_derivs else "0", N, N, (N + "_C") if m.with_derivs else "0", N, N),
+             "};", ""]
+        return L
+
+    def header(self):
+        m, N, arm = self.m, self.name, self.m.arm
+        n = m.n
+        G = N.upper()
+        L = ["/* %s: arm model generated by %s. Do not edit." % (N, VERSION),
+             " * Model: %s (sha256 %s)." % (self.source, self.sha),
+             " * Content key (model + generator, = %s_model.source_hash): %s." % (N, self.key),
+             " * Chain world -> EE site \"%s\": %d joints (%s)." % (arm.ee_site, n,
+                                                                 ", ".join(j.name for j in arm.joints)),
+             " *",
+             " * Frames (id name kind): body frames = MuJoCo xpos/xmat, \"<body>:com\" = xipos/ximat,",
+             " * \"<joint>:anchor\" = xanchor with the body's orientation, sites by name = site_xpos/xmat."]
+        kinds = ("body", "com", "joint", "site")
+        for fi, f in enumerate(m.frames):
+            L.append(" *   %2d %-28s %s" % (fi, f[0], kinds[f[1]]))
+        L.append(" *")
+        for line in self.lumped_note:
+            L.append(" * " + line)
+        L += [" *",
+              " * g is the torque that HOLDS the arm (+g, MuJoCo qfrc_bias at dq = 0);",
+              " * abr_control's g has the opposite sign. Armature and damping are not in M. */",
+              "#ifndef ARMCTL_ARM_%s_H" % G, "#define ARMCTL_ARM_%s_H" % G, "",
+              '#include "armctl/model.h"', "",
+              "#define %s_NDOF %d" % (G, n), "#define %s_NFRAMES %d" % (G, len(m.frames)),
+              "#define %s_EE_FRAME %d" % (G, m.ee_frame), "",
+              "extern const armctl_model %s_model;" % N, "",
+              "int %s_T(const double *q, int frame, double *T /* 4 x 4 */);" % N,
+              "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */);" % (N, n),
+              "void %s_M(const double *q, double *M /* %d x %d */);" % (N, n, n),
+              "void %s_g(const double *q, double *g /* %d */);" % (N, n),
+              "void %s_Cdq(const double *q, const double *dq, double *c /* %d */);" % (N, n)]
+        if m.with_derivs:
+            L += ["int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
+                  "double *dJ /* 6 x %d */);" % (N, n),
+                  "void %s_C(const double *q, const double *dq, double *C /* %d x %d */);" % (N, n, n)]
+        L += ["int %s_osc_terms(const double *q, const double *dq, int frame, const double *offset," % N,
+              "    double *T, double *J, double *M, double *g, double *cdq);", "",
+              "#endif", ""]
+        return "\n".join(L)

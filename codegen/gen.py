@@ -1,0 +1,422 @@
+"""Symbolic recursive algorithms on the IR -> a straight-line program.
+
+The algorithms run once, symbolically, with every model constant folded in:
+forward kinematics with c_i = cos(q_i - ref_i), s_i = sin(q_i - ref_i) as
+inputs; geometric Jacobians of every frame; the composite-rigid-body
+algorithm for M; gravity through subtree first moments for g; recursive
+Newton-Euler (q'' = 0, no gravity) for C(q,dq)dq; the time derivative of the
+Jacobians; and a Christoffel-consistent factorisation of C (body-level
+C_b = I_b J'_b + B(I_b, V_b) J_b with B + B^T = d/dt I_b, summed over
+composite bodies). Everything is in world coordinates, spatial quantities
+about the world origin, so joint motion axes S_j are shared by all bodies.
+
+Trade-off: instead of building whole-matrix expressions and running CSE on
+them (which explodes), every non-trivial intermediate becomes a named
+temporary (`Program.let`, hash-consed, so equal expressions share one
+temporary). Numbers, symbols and number*symbol stay inline, so exact zeros
+and constants still fold through (g of a planar arm is the constant 0).
+Per emitted function, only the temporaries its outputs need are kept.
+"""
+import symengine as se
+
+ZERO = se.Integer(0)
+ONE = se.Integer(1)
+
+
+def num(v):
+    """A float as a symengine number; exact 0 / +-1 become integers."""
+    v = float(v)
+    if v == 0.0:
+        return ZERO
+    if v == 1.0:
+        return ONE
+    if v == -1.0:
+        return se.Integer(-1)
+    return se.RealDouble(v)
+
+
+def iszero(e):
+    return e.is_Number and float(e) == 0.0
+
+
+class Program:
+    """An ordered list of temporaries t_k = expr (inputs are q_i, dq_i symbols)."""
+
+    def __init__(self):
+        self.defs = []          # [(symbol, expr)]
+        self.index = {}         # symbol -> position in defs
+        self.memo = {}          # expr -> symbol
+
+    def let(self, e):
+        if e.is_Number:
+            return num(float(e))
+        if e.is_Symbol:
+            return e
+        if isinstance(e, se.Mul) and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol:
+            return e
+        s = self.memo.get(e)
+        if s is None:
+            s = se.Symbol("t%d" % len(self.defs))
+            self.index[s] = len(self.defs)
+            self.defs.append((s, e))
+            self.memo[e] = s
+        return s
+
+    def named(self, name, e):
+        """A temporary with a fixed name (trig inputs), never inlined."""
+        s = self.memo.get(e)
+        if s is None:
+            s = se.Symbol(name)
+            self.index[s] = len(self.defs)
+            self.defs.append((s, e))
+            self.memo[e] = s
+        return s
+
+    def needed(self, exprs, exclude=()):
+        """Sorted def indices needed by exprs, minus those in `exclude` (a set of indices)."""
+        seen = set()
+        stack = []
+        for e in exprs:
+            stack.extend(e.free_symbols)
+        while stack:
+            s = stack.pop()
+            i = self.index.get(s)
+            if i is None or i in seen:
+                continue
+            seen.add(i)
+            stack.extend(self.defs[i][1].free_symbols)
+        return sorted(seen - set(exclude))
+
+
+# ---- vector helpers (lists of expressions), every result let()-bound
+
+class VOps:
+    def __init__(self, prog):
+        self.p = prog
+
+    def L(self, v):
+        return [self.p.let(x) for x in v]
+
+    def add(self, a, b):
+        return self.L([x + y for x, y in zip(a, b)])
+
+    def sub(self, a, b):
+        return self.L([x - y for x, y in zip(a, b)])
+
+    def scale(self, a, s):
+        return self.L([x * s for x in a])
+
+    def cross(self, a, b):
+        return self.L([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+    def dot(self, a, b):
+        return self.p.let(sum((x * y for x, y in zip(a, b)), ZERO))
+
+    def mv(self, R, v):
+        return self.L([sum((R[i][k] * v[k] for k in range(3)), ZERO) for i in range(3)])
+
+    def mm(self, A, B):
+        return [self.L([sum((A[i][k] * B[k][j] for k in range(3)), ZERO) for j in range(3)]) for i in range(3)]
+
+
+def nmat(R):
+    return [[num(x) for x in row] for row in R]
+
+
+def nvec(v):
+    return [num(x) for x in v]
+
+
+def _rot(axis, c, s):
+    """Rotation by angle (c = cos, s = sin) about a numeric unit axis."""
+    x, y, z = [num(a) for a in axis]
+    C = ONE - c
+    return [[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
+            [x * y * C + z * s, c + y * y * C, y * z * C - x * s],
+            [x * z * C - y * s, y * z * C + x * s, c + z * z * C]]
+
+
+class Model:
+    """All symbolic quantities of one arm, as expressions over a shared Program."""
+
+    def __init__(self, arm, with_derivs=True):
+        from .mjcf import quat2mat
+        self.arm = arm
+        p = self.p = Program()
+        V = self.V = VOps(p)
+        n = self.n = arm.ndof
+        self.q = [se.Symbol("q_%d" % i) for i in range(n)]
+        self.dq = [se.Symbol("dq_%d" % i) for i in range(n)]
+        self.off = [se.Symbol("o_%d" % i) for i in range(3)]
+
+        # ---- forward kinematics, MuJoCo's mj_kinematics order
+        R = nmat([[1, 0, 0], [0, 1, 0], [0, 0, 1]])
+        pw = nvec((0, 0, 0))
+        self.bR, self.bp = [], []          # per body: world rotation, position
+        self.jz, self.ja, self.jbody = [], [], []   # per joint: world axis, anchor, chain body index
+        self.frames = []                   # (name, kind, body index, R, p, mj object name)
+        k = 0
+        for bi, b in enumerate(arm.bodies):
+            pw = V.add(pw, V.mv(R, nvec(b.pos)))
+            R = V.mm(R, nmat(quat2mat(b.quat)))
+            for j in b.joints:
+                z = V.mv(R, nvec(j.axis))
+                a = V.add(V.mv(R, nvec(j.pos)), pw)
+                if j.kind == "hinge":
+                    ang = self.q[k] - num(j.ref)
+                    c = p.named("c%d" % k, se.cos(ang))
+                    s = p.named("s%d" % k, se.sin(ang))
+                    R = V.mm(R, _rot(j.axis, c, s))
+                    pw = V.sub(a, V.mv(R, nvec(j.pos)))
+                else:
+                    d = p.named("d%d" % k, self.q[k] - num(j.ref))
+                    pw = V.add(pw, V.scale(z, d))
+                self.jz.append(z)
+                self.ja.append(a)
+                self.jbody.append(bi)
+                k += 1
+            self.bR.append(R)
+            self.bp.append(pw)
+        self.first_moving = self.jbody[0]
+
+        # ---- frames: body, COM, joint anchors, sites (chain bodies only)
+        k = 0
+        for bi, b in enumerate(arm.bodies):
+            R, pb = self.bR[bi], self.bp[bi]
+            self.frames.append((b.name, 0, bi, R, pb, b.name))
+            if b.inertial is not None:
+                ci = b.inertial
+                self.frames.append((b.name + ":com", 1, bi, V.mm(R, nmat(quat2mat(ci.quat))),
+                                    V.add(pb, V.mv(R, nvec(ci.pos))), b.name))
+            for j in b.joints:
+                self.frames.append((j.name + ":anchor", 2, bi, R, self.ja[k], j.name))
+                k += 1
+            for s in b.sites:
+                self.frames.append((s.name, 3, bi, V.mm(R, nmat(quat2mat(s.quat))),
+                                    V.add(pb, V.mv(R, nvec(s.pos))), s.name))
+        names = [f[0] for f in self.frames]
+        if len(set(names)) != len(names):
+            dup = sorted({x for x in names if names.count(x) > 1})
+            from .sources import ModelError
+            raise ModelError(f"{arm.source}: frame names collide: {', '.join(dup)} "
+                             "(bodies and sites share one namespace in armctl; rename one)")
+        self.ee_frame = names.index(arm.ee_site)
+
+        # ---- joint motion axes (world, about the origin)
+        self.S = []
+        for j, jt in enumerate(arm.joints):
+            z = self.jz[j]
+            if jt.kind == "hinge":
+                self.S.append((z, V.cross(self.ja[j], z)))
+            else:
+                self.S.append((nvec((0, 0, 0)), z))
+
+        # ---- per-body world inertia about the origin: (m, h = m c, I_O)
+        self.inert = []
+        for bi, b in enumerate(arm.bodies):
+            if bi < self.first_moving or b.mass == 0.0:
+                self.inert.append(None)
+                continue
+            m = num(b.mass)
+            R = self.bR[bi]
+            c = V.add(self.bp[bi], V.mv(R, nvec(b.com)))
+            h = V.scale(c, m)
+            Ib = nmat(b.inertia)
+            IR = V.mm(R, Ib)
+            RT = [[R[j][i] for j in range(3)] for i in range(3)]
+            Iw = V.mm(IR, RT)
+            cc = V.dot(c, c)
+            IO = [[p.let(Iw[i][jj] + m * ((cc if i == jj else ZERO) - c[i] * c[jj])) for jj in range(3)]
+                  for i in range(3)]
+            self.inert.append((m, h, IO))
+
+        # composites from the tip
+        nb = len(arm.bodies)
+        self.comp = [None] * nb
+        acc = None
+        for bi in range(nb - 1, -1, -1):
+            x = self.inert[bi]
+            if x is not None:
+                if acc is None:
+                    acc = x
+                else:
+                    acc = (p.let(acc[0] + x[0]), V.add(acc[1], x[1]),
+                           [V.add(acc[2][i], x[2][i]) for i in range(3)])
+            self.comp[bi] = acc
+
+        self._mass_matrix()
+        self._gravity()
+        self._rnea()
+        self.with_derivs = with_derivs
+        if with_derivs:
+            self._coriolis_matrix()
+
+    # spatial helpers
+    def Imul(self, I, v):
+        """Spatial inertia (m, h, I_O) times motion (w, v) -> force (n, f)."""
+        V = self.V
+        m, h, IO = I
+        w, vv = v
+        n = V.add(V.mv(IO, w), V.cross(h, vv))
+        f = V.sub(V.scale(vv, m), V.cross(h, w))
+        return (n, f)
+
+    def crm(self, a, b):
+        V = self.V
+        return (V.cross(a[0], b[0]), V.add(V.cross(a[0], b[1]), V.cross(a[1], b[0])))
+
+    def crf(self, a, f):
+        V = self.V
+        return (V.add(V.cross(a[0], f[0]), V.cross(a[1], f[1])), V.cross(a[0], f[1]))
+
+    def sdot(self, m, f):
+        return self.p.let(sum((x * y for x, y in zip(m[0] + m[1], f[0] + f[1])), ZERO))
+
+    def _mass_matrix(self):
+        n = self.n
+        M = [[ZERO] * n for _ in range(n)]
+        for i in range(n):
+            Ic = self.comp[self.jbody[i]]
+            if Ic is None:
+                continue
+            F = self.Imul(Ic, self.S[i])
+            for j in range(i + 1):
+                M[i][j] = M[j][i] = self.sdot(self.S[j], F)
+        self.M = M
+
+    def _gravity(self):
+        V = self.V
+        gv = nvec(self.arm.gravity)
+        g = []
+        for i in range(self.n):
+            Ic = self.comp[self.jbody[i]]
+            if Ic is None:
+                g.append(ZERO)
+                continue
+            m, h, _ = Ic
+            W = (V.cross(h, gv), V.scale(gv, m))
+            g.append(self.p.let(-self.sdot(self.S[i], W)))
+        self.g = g
+
+    def _rnea(self):
+        """Cdq via RNEA (q'' = 0, gravity off), body twists/accelerations in world at the origin."""
+        V, p = self.V, self.p
+        n = self.n
+        z3 = nvec((0, 0, 0))
+        vel = (z3, z3)
+        acc = (z3, z3)
+        self.Sdot = []           # d/dt S_j
+        self.Vb, self.Ab = [], []
+        self.Vj = []             # twist just before joint j acts
+        k = 0
+        for bi, b in enumerate(self.arm.bodies):
+            for _ in b.joints:
+                self.Vj.append(vel)
+                sd = self.crm(vel, self.S[k])
+                self.Sdot.append(sd)
+                acc = (V.add(acc[0], V.scale(sd[0], self.dq[k])), V.add(acc[1], V.scale(sd[1], self.dq[k])))
+                vel = (V.add(vel[0], V.scale(self.S[k][0], self.dq[k])),
+                       V.add(vel[1], V.scale(self.S[k][1], self.dq[k])))
+                k += 1
+            self.Vb.append(vel)
+            self.Ab.append(acc)
+        nb = len(self.arm.bodies)
+        F = None
+        Fc = [None] * nb
+        for bi in range(nb - 1, -1, -1):
+            I = self.inert[bi]
+            if I is not None:
+                f1 = self.Imul(I, self.Ab[bi])
+                f2 = self.crf(self.Vb[bi], self.Imul(I, self.Vb[bi]))
+                fb = (V.add(f1[0], f2[0]), V.add(f1[1], f2[1]))
+                F = fb if F is None else (V.add(F[0], fb[0]), V.add(F[1], fb[1]))
+            Fc[bi] = F
+        self.Cdq = [ZERO if Fc[self.jbody[i]] is None else self.sdot(self.S[i], Fc[self.jbody[i]])
+                    for i in range(n)]
+        del p
+
+    def _coriolis_matrix(self):
+        """C_ij = S_i . (Ic_d Sdot_j + Bc_d S_j), d = the deeper of body(i), body(j);
+        B(I, v) = 1/2 [ v x* I - I v x + (I v) xbar* ], summed over the subtree."""
+        V, p = self.V, self.p
+        n = self.n
+        nb = len(self.arm.bodies)
+        # per body, B_b as a function applied to motion vectors: keep V_b and I_b, apply lazily.
+        # Composite application: sum over bodies b >= d of B(I_b, V_b) m.
+        def Bapply(I, v, mvec):
+            # 1/2 [ v x* (I m) - I (v x m) + (m x* (I v)) ]
+            Im = self.Imul(I, mvec)
+            t1 = self.crf(v, Im)
+            t2 = self.Imul(I, self.crm(v, mvec))
+            t3 = self.crf(mvec, self.Imul(I, v))
+            half = num(0.5)
+            return ([p.let(half * (t1[0][i] - t2[0][i] + t3[0][i])) for i in range(3)],
+                    [p.let(half * (t1[1][i] - t2[1][i] + t3[1][i])) for i in range(3)])
+
+        C = [[ZERO] * n for _ in range(n)]
+        # For column j, Y_j(d) = sum_{b >= d} (I_b Sdot_j + B_b S_j), accumulated from the tip.
+        for j in range(n):
+            acc = None
+            Y = [None] * nb
+            for bi in range(nb - 1, -1, -1):
+                I = self.inert[bi]
+                if I is not None and bi >= self.jbody[j]:
+                    a = self.Imul(I, self.Sdot[j])
+                    b = Bapply(I, self.Vb[bi], self.S[j])
+                    y = (V.add(a[0], b[0]), V.add(a[1], b[1]))
+                    acc = y if acc is None else (V.add(acc[0], y[0]), V.add(acc[1], y[1]))
+                Y[bi] = acc
+            for i in range(n):
+                d = max(self.jbody[i], self.jbody[j])
+                # the deeper joint's composite; if i is the ancestor, sum still starts at body(j) or deeper
+                if Y[d] is None:
+                    continue
+                C[i][j] = self.sdot(self.S[i], Y[d])
+        self.C = C
+
+    # ---- per frame: Jacobian of the frame origin and its time derivative
+    def jacobian(self, fi):
+        V = self.V
+        name, kind, bi, R, pt, _ = self.frames[fi]
+        n = self.n
+        Jv = [[ZERO] * n for _ in range(3)]
+        Jw = [[ZERO] * n for _ in range(3)]
+        for j in range(n):
+            if self.jbody[j] > bi:
+                break
+            z = self.jz[j]
+            if self.arm.joints[j].kind == "hinge":
+                v = V.cross(z, V.sub(pt, self.ja[j]))
+                for r in range(3):
+                    Jv[r][j] = v[r]
+                    Jw[r][j] = z[r]
+            else:
+                for r in range(3):
+                    Jv[r][j] = z[r]
+        return Jv + Jw
+
+    def jacobian_dot(self, fi):
+        """dJ of the frame origin (a point fixed in body bi) along dq."""
+        V = self.V
+        name, kind, bi, R, pt, _ = self.frames[fi]
+        n = self.n
+        vb = self.Vb[bi]
+        ptdot = V.add(vb[1], V.cross(vb[0], pt))      # velocity of the point
+        dJv = [[ZERO] * n for _ in range(3)]
+        dJw = [[ZERO] * n for _ in range(3)]
+        for j in range(n):
+            if self.jbody[j] > bi:
+                break
+            z = self.jz[j]
+            wj, vj = self.Vj[j]
+            zdot = V.cross(wj, z)
+            if self.arm.joints[j].kind == "hinge":
+                adot = V.add(vj, V.cross(wj, self.ja[j]))
+                d = V.add(V.cross(zdot, V.sub(pt, self.ja[j])), V.cross(z, V.sub(ptdot, adot)))
+                for r in range(3):
+                    dJv[r][j] = d[r]
+                    dJw[r][j] = zdot[r]
+            else:
+                for r in range(3):
+                    dJv[r][j] = zdot[r]
+        return dJv + dJw

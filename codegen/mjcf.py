@@ -1,0 +1,591 @@
+"""MJCF text -> codegen IR (codegen/ir.py), resolving what MuJoCo 2.2's compiler resolves.
+
+Supported: hinge and slide joints on the world -> EE chain; body, site and
+inertial orientation as quat / axisangle / euler (compiler angle, eulerseq) /
+xyaxes / zaxis; joint axis, pos, ref, range, limited, armature, damping;
+<inertial> with diaginertia or fullinertia (diagonalised exactly as MuJoCo's
+mju_eig3 does, for the COM frame; the full tensor is used for dynamics);
+nested <default> classes and childclass; several joints per body; motor /
+general actuators for torque limits; a keyframe for the rest posture.
+Bodies off the chain are lumped rigidly into their chain parent at their
+reference pose. Anything that would make the generated model silently differ
+from MuJoCo's raises ModelError naming the file and the element.
+
+Trade-off: this is a deliberately small re-reading of MJCF, not MuJoCo's
+compiler; it refuses what it does not understand rather than guessing.
+"""
+import math
+import re
+import xml.etree.ElementTree as ET
+
+from .ir import Arm, Body, Inertial, Joint, Site
+from .sources import ModelError
+
+# ---------------------------------------------------------------- small maths
+
+
+def qmul(a, b):
+    """Hamilton product a (x) b, [w x y z]."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)
+
+
+def qnorm(q):
+    n = math.sqrt(sum(x * x for x in q))
+    return tuple(x / n for x in q)
+
+
+def quat2mat(q):
+    """Row-major 3x3 rotation of a unit quaternion (as mju_quat2Mat)."""
+    w, x, y, z = q
+    return [[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z]]
+
+
+def mat2quat(R):
+    """Unit quaternion of a rotation matrix (as mju_mat2Quat)."""
+    tr = R[0][0] + R[1][1] + R[2][2]
+    if tr > 0:
+        w = 0.5 * math.sqrt(1 + tr)
+        q = (w, (R[2][1] - R[1][2]) / (4 * w), (R[0][2] - R[2][0]) / (4 * w), (R[1][0] - R[0][1]) / (4 * w))
+    elif R[0][0] > R[1][1] and R[0][0] > R[2][2]:
+        x = 0.5 * math.sqrt(1 + R[0][0] - R[1][1] - R[2][2])
+        q = ((R[2][1] - R[1][2]) / (4 * x), x, (R[0][1] + R[1][0]) / (4 * x), (R[0][2] + R[2][0]) / (4 * x))
+    elif R[1][1] > R[2][2]:
+        y = 0.5 * math.sqrt(1 - R[0][0] + R[1][1] - R[2][2])
+        q = ((R[0][2] - R[2][0]) / (4 * y), (R[0][1] + R[1][0]) / (4 * y), y, (R[1][2] + R[2][1]) / (4 * y))
+    else:
+        z = 0.5 * math.sqrt(1 - R[0][0] - R[1][1] + R[2][2])
+        q = ((R[1][0] - R[0][1]) / (4 * z), (R[0][2] + R[2][0]) / (4 * z), (R[1][2] + R[2][1]) / (4 * z), z)
+    return qnorm(q)
+
+
+def matmul(A, B):
+    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def transpose(A):
+    return [[A[j][i] for j in range(3)] for i in range(3)]
+
+
+def matvec(A, v):
+    return tuple(sum(A[i][k] * v[k] for k in range(3)) for i in range(3))
+
+
+def vadd(a, b):
+    return tuple(x + y for x, y in zip(a, b))
+
+
+def eig3(mat):
+    """MuJoCo 2.2's mju_eig3: Jacobi rotations accumulated in a quaternion,
+    eigenvalues sorted decreasing. Returns (eigval[3], quat) so that
+    mat = R(quat) diag(eigval) R(quat)^T."""
+    eps = 1e-12
+    quat = (1.0, 0.0, 0.0, 0.0)
+    ev = [0.0, 0.0, 0.0]
+    for _ in range(500):
+        V = quat2mat(quat)
+        D = matmul(matmul(transpose(V), mat), V)
+        ev = [D[0][0], D[1][1], D[2][2]]
+        d = [D[0][0], D[0][1], D[0][2], D[1][0], D[1][1], D[1][2], D[2][0], D[2][1], D[2][2]]
+        if abs(d[1]) > abs(d[2]) and abs(d[1]) > abs(d[5]):
+            rk, ck, rotk = 0, 1, 2
+        elif abs(d[2]) > abs(d[5]):
+            rk, ck, rotk = 0, 2, 1
+        else:
+            rk, ck, rotk = 1, 2, 0
+        off = d[3 * rk + ck]
+        if abs(off) < eps:
+            break
+        tau = (d[4 * ck] - d[4 * rk]) / (2 * off)
+        if tau >= 0:
+            t = 1.0 / (tau + math.sqrt(1 + tau * tau))
+        else:
+            t = -1.0 / (-tau + math.sqrt(1 + tau * tau))
+        c = 1.0 / math.sqrt(1 + t * t)
+        if c > 1.0 - eps:
+            break
+        tmp = [0.0, 0.0, 0.0, 0.0]
+        tmp[rotk + 1] = -math.sqrt(0.5 - 0.5 * c) if tau >= 0 else math.sqrt(0.5 - 0.5 * c)
+        if rotk == 1:
+            tmp[rotk + 1] = -tmp[rotk + 1]
+        tmp[0] = math.sqrt(1.0 - tmp[rotk + 1] ** 2)
+        quat = qnorm(qmul(quat, qnorm(tmp)))
+    for j in range(3):
+        j1 = j % 2
+        if ev[j1] < ev[j1 + 1]:
+            ev[j1], ev[j1 + 1] = ev[j1 + 1], ev[j1]
+            tmp = [0.707106781186548, 0.0, 0.0, 0.0]
+            tmp[(j1 + 2) % 3 + 1] = tmp[0]
+            quat = qnorm(qmul(quat, tmp))
+    return ev, quat
+
+
+def snap(x):
+    """Round values within 1e-15 of 0 or +-1 (e.g. cos 90deg) to exactly that."""
+    for v in (0.0, 1.0, -1.0):
+        if abs(x - v) < 1e-15:
+            return v
+    return x
+
+
+# ---------------------------------------------------------------- the reader
+
+_ACTUATOR_TAGS = ("general", "motor", "position", "velocity", "intvelocity", "damper",
+                  "cylinder", "muscle", "adhesion")
+_BODY_CHILDREN = ("body", "joint", "freejoint", "geom", "site", "inertial", "camera", "light")
+
+
+class _Reader:
+    def __init__(self, text, source):
+        self.source = str(source)
+        try:
+            self.root = ET.fromstring(text)
+        except ET.ParseError as e:
+            raise ModelError(f"{self.source}: not well-formed XML: {e}") from None
+        if self.root.tag != "mujoco":
+            raise ModelError(f"{self.source}: root element <{self.root.tag}> is not <mujoco>")
+        for el in self.root.iter("include"):
+            raise ModelError(f"{self.source}: <include file=\"{el.get('file', '')}\"> is not supported "
+                             "(inline the included file)")
+        comp = {}
+        for el in self.root.findall("compiler"):
+            comp.update(el.attrib)
+        self.degree = comp.get("angle", "degree") == "degree"
+        if comp.get("angle", "degree") not in ("degree", "radian"):
+            raise ModelError(f"{self.source}: <compiler angle=\"{comp['angle']}\"> must be degree or radian")
+        self.eulerseq = comp.get("eulerseq", "xyz")
+        if len(self.eulerseq) != 3 or any(c not in "xyzXYZ" for c in self.eulerseq):
+            raise ModelError(f"{self.source}: <compiler eulerseq=\"{self.eulerseq}\"> is invalid")
+        self.inertiafromgeom = comp.get("inertiafromgeom", "auto")
+        self.autolimits = comp.get("autolimits", "true") == "true"
+        if comp.get("coordinate", "local") != "local":
+            raise ModelError(f"{self.source}: <compiler coordinate=\"{comp['coordinate']}\"> is not supported "
+                             "(only local coordinates)")
+        for bad in ("settotalmass", "boundmass", "boundinertia", "balanceinertia", "fusestatic"):
+            if bad in comp and comp[bad] not in ("0", "false", "-1"):
+                raise ModelError(f"{self.source}: <compiler {bad}=\"{comp[bad]}\"> is not supported "
+                                 "(it changes masses or bodies behind the model's back)")
+        self.gravity = (0.0, 0.0, -9.81)
+        for el in self.root.findall("option"):
+            if "gravity" in el.attrib:
+                self.gravity = self.floats(el, "gravity", 3, el.attrib)
+            for fl in el.findall("flag"):
+                if fl.get("gravity") == "disable":
+                    self.gravity = (0.0, 0.0, 0.0)
+        # default classes: name -> (parent name or None, {tag: attrib})
+        self.classes = {}
+        for d in self.root.findall("default"):
+            self._read_default(d, None, top=True)
+        if "main" not in self.classes:
+            self.classes["main"] = (None, {})
+
+    # -- helpers
+    def where(self, el, attrs=None):
+        a = el.attrib if attrs is None else attrs
+        nm = a.get("name")
+        label = ' name="%s"' % nm if nm else ""
+        return f"<{el.tag}{label}>"
+
+    def fail(self, el, msg):
+        raise ModelError(f"{self.source}: {self.where(el)}: {msg}")
+
+    def floats(self, el, key, n, attrs):
+        try:
+            v = tuple(float(x) for x in attrs[key].split())
+        except ValueError:
+            self.fail(el, f"attribute {key}=\"{attrs[key]}\" is not a list of numbers")
+        if n is not None and len(v) != n:
+            self.fail(el, f"attribute {key}=\"{attrs[key]}\" needs {n} numbers")
+        return v
+
+    def _read_default(self, d, parent, top=False):
+        name = d.get("class", "main" if top else None)
+        if name is None:
+            self.fail(d, "nested <default> needs a class attribute")
+        tags = {}
+        for ch in d:
+            if ch.tag == "default":
+                continue
+            if ch.tag in _ACTUATOR_TAGS:
+                tags.setdefault("actuator", {}).update(ch.attrib)
+            else:
+                tags.setdefault(ch.tag, {}).update(ch.attrib)
+        self.classes[name] = (parent, tags)
+        for ch in d.findall("default"):
+            self._read_default(ch, name)
+
+    def attrs(self, el, cls):
+        """Element attributes with its default class chain applied."""
+        c = el.get("class", cls)
+        if c not in self.classes:
+            self.fail(el, f"unknown default class \"{c}\"")
+        chain = []
+        while c is not None:
+            chain.append(c)
+            c = self.classes[c][0]
+        tag = "actuator" if el.tag in _ACTUATOR_TAGS else el.tag
+        out = {}
+        for c in reversed(chain):
+            out.update(self.classes[c][1].get(tag, {}))
+        out.update(el.attrib)
+        return out
+
+    def angle(self, v):
+        return v * math.pi / 180.0 if self.degree else v
+
+    def orientation(self, el, a):
+        """Unit quaternion from whichever orientation attribute is present."""
+        forms = [k for k in ("quat", "axisangle", "euler", "xyaxes", "zaxis") if k in a]
+        own = [k for k in forms if k in el.attrib]
+        if len(own) > 1:
+            self.fail(el, f"more than one orientation attribute ({', '.join(own)})")
+        if own:
+            forms = own
+        if not forms:
+            return (1.0, 0.0, 0.0, 0.0)
+        f = forms[0]
+        if f == "quat":
+            q = self.floats(el, f, 4, a)
+            if math.sqrt(sum(x * x for x in q)) < 1e-10:
+                self.fail(el, "quat has zero norm")
+            return qnorm(q)
+        if f == "axisangle":
+            v = self.floats(el, f, 4, a)
+            n = math.sqrt(sum(x * x for x in v[:3]))
+            if n < 1e-10:
+                self.fail(el, "axisangle axis has zero norm")
+            ang = self.angle(v[3])
+            s = math.sin(ang / 2) / n
+            return qnorm((math.cos(ang / 2), v[0] * s, v[1] * s, v[2] * s))
+        if f == "euler":
+            e = self.floats(el, f, 3, a)
+            q = (1.0, 0.0, 0.0, 0.0)
+            for i, ch in enumerate(self.eulerseq):
+                ang = self.angle(e[i])
+                tmp = [math.cos(ang / 2), 0.0, 0.0, 0.0]
+                tmp[1 + "xyz".index(ch.lower())] = math.sin(ang / 2)
+                q = qmul(q, tmp) if ch.islower() else qmul(tmp, q)
+            return qnorm(q)
+        if f == "xyaxes":
+            v = self.floats(el, f, 6, a)
+            x = list(v[:3])
+            nx = math.sqrt(sum(t * t for t in x))
+            if nx < 1e-10:
+                self.fail(el, "xyaxes x axis has zero norm")
+            x = [t / nx for t in x]
+            y = list(v[3:])
+            d = sum(x[i] * y[i] for i in range(3))
+            y = [y[i] - x[i] * d for i in range(3)]
+            ny = math.sqrt(sum(t * t for t in y))
+            if ny < 1e-10:
+                self.fail(el, "xyaxes y axis is parallel to x")
+            y = [t / ny for t in y]
+            z = [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
+            R = [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]]
+            return mat2quat(R)
+        v = self.floats(el, "zaxis", 3, a)
+        n = math.sqrt(sum(t * t for t in v))
+        if n < 1e-10:
+            self.fail(el, "zaxis has zero norm")
+        z = [t / n for t in v]
+        axis = [-z[1], z[0], 0.0]          # (0,0,1) x z
+        s = math.sqrt(axis[0] ** 2 + axis[1] ** 2)
+        if s < 1e-10:
+            axis = [1.0, 0.0, 0.0]
+        else:
+            axis = [t / s for t in axis]
+        ang = math.atan2(s, z[2])
+        return qnorm((math.cos(ang / 2), axis[0] * math.sin(ang / 2), axis[1] * math.sin(ang / 2),
+                      axis[2] * math.sin(ang / 2)))
+
+
+def _is_true(v, has_range, autolimits):
+    if v == "true":
+        return True
+    if v == "false":
+        return False
+    return autolimits and has_range
+
+
+def parse(text, source, ee="EE", name=None):
+    """Parse MJCF `text` (read from `source`) into an ir.Arm ending at site `ee`."""
+    r = _Reader(text, source)
+    src = r.source
+    world = r.root.find("worldbody")
+    if world is None:
+        raise ModelError(f"{src}: no <worldbody>")
+
+    # Pass 1: the body tree in MuJoCo's order (preorder), joints with qpos addresses.
+    nodes = []        # dicts: el, cls, parent (index), id, children, joints [(el, attrs, type, qadr)], sites
+
+    qadr = [0]
+
+    def walk(el, cls, parent):
+        nid = len(nodes)
+        node = {"el": el, "cls": cls, "parent": parent, "id": nid, "children": [], "joints": [],
+                "sites": []}
+        nodes.append(node)
+        inner = el.get("childclass", cls) if el.tag == "body" else cls
+        if inner is not None and inner not in r.classes:
+            r.fail(el, f"unknown childclass \"{inner}\"")
+        for ch in el:
+            if ch.tag == "joint" or ch.tag == "freejoint":
+                a = r.attrs(ch, inner) if ch.tag == "joint" else dict(ch.attrib)
+                jt = "free" if ch.tag == "freejoint" else a.get("type", "hinge")
+                if jt not in ("hinge", "slide", "ball", "free"):
+                    r.fail(ch, f"unknown joint type \"{jt}\"")
+                node["joints"].append((ch, a, jt, qadr[0]))
+                qadr[0] += {"hinge": 1, "slide": 1, "ball": 4, "free": 7}[jt]
+            elif ch.tag == "site":
+                node["sites"].append((ch, r.attrs(ch, inner)))
+        for ch in el.findall("body"):
+            node["children"].append(walk(ch, inner, nid))
+        return nid
+
+    walk(world, "main", None)
+    nq = qadr[0]
+
+    # EE site and the chain.
+    ee_node = None
+    for n in nodes:
+        for el, a in n["sites"]:
+            if a.get("name") == ee:
+                ee_node = n
+    if ee_node is None:
+        raise ModelError(f"{src}: no <site name=\"{ee}\"> (the end effector; choose another with --ee)")
+    if ee_node["id"] == 0:
+        raise ModelError(f"{src}: <site name=\"{ee}\"> is on the worldbody; the EE must be on a moving body")
+    chain_ids = []
+    i = ee_node["id"]
+    while i != 0:
+        chain_ids.append(i)
+        i = nodes[i]["parent"]
+    chain_ids.reverse()
+    chain_set = set(chain_ids)
+
+    def body_name(n):
+        return n["el"].get("name") or f"body{n['id']}"
+
+    def check_children(n):
+        for ch in n["el"]:
+            if ch.tag not in _BODY_CHILDREN:
+                r.fail(ch, f"element <{ch.tag}> inside body \"{body_name(n)}\" is not supported")
+
+    def inertial_of(n, moving):
+        """(Inertial or None, full tensor about COM in body frame) of one body's own inertia."""
+        el = n["el"]
+        iel = el.find("inertial")
+        has_geom = el.find("geom") is not None
+        if r.inertiafromgeom == "true" and moving:
+            r.fail(el, "compiler inertiafromgeom=\"true\" makes MuJoCo compute the mass of body "
+                   f"\"{body_name(n)}\" from its geoms; give every moving body an <inertial> and "
+                   "set inertiafromgeom=\"auto\" or \"false\"")
+        if iel is None:
+            if has_geom and r.inertiafromgeom != "false":
+                if moving:
+                    r.fail(el, f"body \"{body_name(n)}\" has no <inertial>, so MuJoCo would infer its mass "
+                           "from its geoms, which codegen does not do; add an <inertial> (or set "
+                           "<compiler inertiafromgeom=\"false\">)")
+                return None, None
+            return Inertial(0.0, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), [[0.0] * 3 for _ in range(3)]
+        a = dict(iel.attrib)
+        if "pos" not in a:
+            r.fail(iel, "needs pos")
+        if "mass" not in a:
+            r.fail(iel, "needs mass")
+        pos = r.floats(iel, "pos", 3, a)
+        mass = float(a["mass"])
+        if mass < 0:
+            r.fail(iel, "negative mass")
+        q = r.orientation(iel, a)
+        if "fullinertia" in a:
+            if "diaginertia" in a:
+                r.fail(iel, "has both diaginertia and fullinertia")
+            f = r.floats(iel, "fullinertia", 6, a)
+            full = [[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]]
+            ev, eq = eig3(full)
+            if ev[2] <= 0:
+                r.fail(iel, "fullinertia is not positive definite")
+            Rq = quat2mat(q)
+            tensor = matmul(matmul(Rq, full), transpose(Rq))
+            return Inertial(mass, pos, qnorm(qmul(q, eq)), tuple(ev)), tensor
+        if "diaginertia" not in a:
+            r.fail(iel, "needs diaginertia or fullinertia")
+        dg = r.floats(iel, "diaginertia", 3, a)
+        Rq = quat2mat(q)
+        D = [[dg[0], 0, 0], [0, dg[1], 0], [0, 0, dg[2]]]
+        return Inertial(mass, pos, q, dg), matmul(matmul(Rq, D), transpose(Rq))
+
+    # Joint-name lookup for actuators / tendons / equalities.
+    jname_to_node = {}
+    for n in nodes:
+        for el, a, jt, qa in n["joints"]:
+            if a.get("name"):
+                jname_to_node[a["name"]] = n["id"]
+
+    # Actuator limits per chain joint name.
+    tau = {}
+    act = r.root.find("actuator")
+    if act is not None:
+        for el in act:
+            if el.tag not in _ACTUATOR_TAGS:
+                continue
+            a = r.attrs(el, "main")
+            jn = a.get("joint") or a.get("jointinparent")
+            if jn is None:
+                continue
+            lim = float("inf")
+            if "forcerange" in a and _is_true(a.get("forcelimited"), True, r.autolimits):
+                fr = r.floats(el, "forcerange", 2, a)
+                lim = max(abs(fr[0]), abs(fr[1]))
+            if el.tag in ("motor", "general") and "ctrlrange" in a and \
+                    _is_true(a.get("ctrllimited"), True, r.autolimits):
+                cr = r.floats(el, "ctrlrange", 2, a)
+                gear = float(a.get("gear", "1").split()[0])
+                lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear))
+            tau[jn] = tau.get(jn, 0.0) + lim
+
+    # Pass 2: the chain bodies.
+    bodies = []
+    moving = False
+    for k, nid in enumerate(chain_ids):
+        n = nodes[nid]
+        el = n["el"]
+        check_children(n)
+        a = dict(el.attrib)
+        pos = r.floats(el, "pos", 3, a) if "pos" in a else (0.0, 0.0, 0.0)
+        quat = r.orientation(el, a)
+        joints = []
+        for jel, ja, jt, qa in n["joints"]:
+            if jt in ("ball", "free"):
+                r.fail(jel, f"{jt} joint in the arm chain (body \"{body_name(n)}\") is not supported; "
+                       "only hinge and slide joints")
+            jname = ja.get("name") or f"joint{qa}"
+            axis = r.floats(jel, "axis", 3, ja) if "axis" in ja else (0.0, 0.0, 1.0)
+            na = math.sqrt(sum(x * x for x in axis))
+            if na < 1e-10:
+                r.fail(jel, "axis has zero norm")
+            axis = tuple(x / na for x in axis)
+            jpos = r.floats(jel, "pos", 3, ja) if "pos" in ja else (0.0, 0.0, 0.0)
+            ref = float(ja.get("ref", "0"))
+            rng = r.floats(jel, "range", 2, ja) if "range" in ja else (0.0, 0.0)
+            if jt == "hinge":
+                ref = r.angle(ref)
+                rng = (r.angle(rng[0]), r.angle(rng[1]))
+            limited = _is_true(ja.get("limited"), "range" in ja, r.autolimits)
+            if limited and rng[0] >= rng[1]:
+                r.fail(jel, "limited joint needs range lo < hi")
+            for bad in ("stiffness",):
+                if float(ja.get(bad, "0")) != 0:
+                    r.fail(jel, f"{bad}=\"{ja[bad]}\" on a chain joint is not supported "
+                           "(a spring is not part of M, g or C)")
+            joints.append(Joint(jname, jt, axis, jpos, ref, limited, rng,
+                                float(ja.get("armature", "0")), float(ja.get("damping", "0")),
+                                tau.get(jname, float("inf"))))
+        if joints:
+            moving = True
+        inert, tensor = inertial_of(n, moving)
+        mass = inert.mass if inert else 0.0
+        com = inert.pos if inert else (0.0, 0.0, 0.0)
+        Ic = tensor if tensor else [[0.0] * 3 for _ in range(3)]
+        # Lump the off-chain subtrees at their reference pose.
+        parts = [(mass, com, Ic)]
+        lumped = []
+
+        def lump(cid, R, t):
+            c = nodes[cid]
+            check_children(c)
+            ca = dict(c["el"].attrib)
+            cpos = r.floats(c["el"], "pos", 3, ca) if "pos" in ca else (0.0, 0.0, 0.0)
+            cR = quat2mat(r.orientation(c["el"], ca))
+            R2 = matmul(R, cR)
+            t2 = vadd(t, matvec(R, cpos))
+            ci, ct = inertial_of(c, moving)
+            lumped.append(body_name(c))
+            if ci is not None and ci.mass > 0:
+                parts.append((ci.mass, vadd(t2, matvec(R2, ci.pos)), matmul(matmul(R2, ct), transpose(R2))))
+            for g in c["children"]:
+                lump(g, R2, t2)
+
+        I3 = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
+        for cid in n["children"]:
+            if cid not in chain_set:
+                lump(cid, I3, (0.0, 0.0, 0.0))
+        if len(parts) > 1:
+            mt = sum(p[0] for p in parts)
+            if mt > 0:
+                ct = tuple(sum(p[0] * p[1][i] for p in parts) / mt for i in range(3))
+                Itot = [[0.0] * 3 for _ in range(3)]
+                for m_, c_, I_ in parts:
+                    d = [c_[i] - ct[i] for i in range(3)]
+                    dd = sum(x * x for x in d)
+                    for i in range(3):
+                        for j in range(3):
+                            Itot[i][j] += I_[i][j] + m_ * ((dd if i == j else 0.0) - d[i] * d[j])
+                mass, com, Ic = mt, ct, Itot
+        sites = []
+        for sel, sa in n["sites"]:
+            if not sa.get("name"):
+                continue
+            spos = r.floats(sel, "pos", 3, sa) if "pos" in sa else (0.0, 0.0, 0.0)
+            sites.append(Site(sa["name"], spos, r.orientation(sel, sa)))
+        bodies.append(Body(body_name(n), nid, pos, quat, joints, inert, mass, com, Ic, sites, lumped))
+
+    # Tendons and equality constraints must not touch the chain.
+    chain_joint_names = {j.name for b in bodies for j in b.joints}
+    chain_body_names = {b.name for b in bodies}
+    for sec in ("tendon", "equality"):
+        s = r.root.find(sec)
+        if s is None:
+            continue
+        for el in s.iter():
+            for key in ("joint", "joint1", "joint2"):
+                if el.get(key) in chain_joint_names:
+                    r.fail(el, f"<{sec}> element touches chain joint \"{el.get(key)}\"; "
+                           "constraints and tendons on the arm are not supported")
+            for key in ("body1", "body2"):
+                if el.get(key) in chain_body_names:
+                    r.fail(el, f"<{sec}> element touches chain body \"{el.get(key)}\"; not supported")
+
+    # Rest posture: keyframe "rest" (or "home", or the first), else qpos0 (= ref).
+    joints = [j for b in bodies for j in b.joints]
+    adr = {}
+    for nid in chain_ids:
+        for jel, ja, jt, qa in nodes[nid]["joints"]:
+            adr[id(jel)] = qa
+    jadr = [adr[id(jel)] for nid in chain_ids for jel, ja, jt, qa in nodes[nid]["joints"]]
+    q_rest = [j.ref for j in joints]
+    kf = r.root.find("keyframe")
+    if kf is not None:
+        keys = kf.findall("key")
+        pick = None
+        for want in ("rest", "home"):
+            for k in keys:
+                if k.get("name") == want and pick is None:
+                    pick = k
+        if pick is None and keys:
+            pick = keys[0]
+        if pick is not None and "qpos" in pick.attrib:
+            qp = r.floats(pick, "qpos", None, pick.attrib)
+            if len(qp) != nq:
+                r.fail(pick, f"qpos has {len(qp)} numbers, the model has nq = {nq}")
+            q_rest = [qp[a] for a in jadr]
+
+    names = [b.name for b in bodies] + [j.name for j in joints]
+    if len(set(j.name for j in joints)) != len(joints):
+        raise ModelError(f"{src}: duplicate joint names in the chain")
+    del names
+    model = r.root.get("model", "arm")
+    if name is None:
+        name = re.sub(r"\W", "_", model)
+    if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
+        raise ModelError(f"{src}: arm name \"{name}\" is not a C identifier")
+    if not joints:
+        raise ModelError(f"{src}: no joints between the world and site \"{ee}\"")
+    return Arm(name, src, model, bodies, ee, tuple(r.gravity), q_rest)

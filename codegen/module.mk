@@ -1,0 +1,36 @@
+# codegen: generated arm dynamics for every shipped MJCF model.
+#
+# For each sim/models/NAME.xml of the shipped arms (whichever exist), writes
+# $(BUILD)/arms/NAME/NAME.{c,h} with `python -m codegen`, then compiles
+# $(BUILD)/arms/NAME/libNAME.so (ctypes / armctl.arms.load) and
+# $(BUILD)/arms/NAME/libNAME.a (C users: link it, include NAME.h with
+# -I$(BUILD)/arms/NAME). An arm is regenerated only when its model file or a
+# generator source (codegen/*.py, core/include/armctl/model.h) changes.
+#
+# Exported: ARMS_DIR, ARM_NAMES, ARM_LIBS_SO, ARM_LIBS_A.
+
+ARMS_DIR      := $(BUILD)/arms
+ARM_NAMES     := $(basename $(notdir $(wildcard $(addprefix sim/models/,onejoint.xml twojoint.xml \
+                   threejoint.xml ur5.xml jaco2.xml demo_vertical2.xml))))
+CODEGEN_SRCS  := $(sort $(wildcard codegen/*.py)) core/include/armctl/model.h
+ARM_LIBS_SO   := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).so)
+ARM_LIBS_A    := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).a)
+
+define ARM_RULES
+$(ARMS_DIR)/$(1)/$(1).c: sim/models/$(1).xml $(CODEGEN_SRCS)
+	@mkdir -p $$(@D)
+	$(PY) -m codegen $$< --name $(1) --out $(ARMS_DIR)/$(1)
+$(ARMS_DIR)/$(1)/$(1).h: $(ARMS_DIR)/$(1)/$(1).c
+	@test -f $$@
+$(ARMS_DIR)/$(1)/$(1).o: $(ARMS_DIR)/$(1)/$(1).c $(ARMS_DIR)/$(1)/$(1).h
+	$(CC) $(CFLAGS) -I$(ARMS_DIR)/$(1) -c $$< -o $$@
+$(ARMS_DIR)/$(1)/lib$(1).a: $(ARMS_DIR)/$(1)/$(1).o
+	rm -f $$@ && ar rcs $$@ $$^
+$(ARMS_DIR)/$(1)/lib$(1).so: $(ARMS_DIR)/$(1)/$(1).o
+	$(CC) -shared -o $$@ $$^ -lm
+endef
+
+$(foreach a,$(ARM_NAMES),$(eval $(call ARM_RULES,$(a))))
+
+ALL_TARGETS += $(ARM_LIBS_SO) $(ARM_LIBS_A)
+PYTEST_DEPS += $(ARM_LIBS_SO)

@@ -1,0 +1,306 @@
+"""armctl.arms: generated arm dynamics from Python, in abr_control's spelling.
+
+    arm = armctl.arms.load("ur5")              # a shipped arm (sim/models/ur5.xml)
+    arm = armctl.arms.load("path/to/arm.xml")  # any model file codegen reads
+    arm.Tx("EE", q), arm.J("EE", q), arm.M(q), arm.g(q), arm.Cdq(q, dq), ...
+
+The maths is the generated C (codegen/); this module only validates input,
+calls it through ctypes and shapes the results. Generated code is found or
+built like this:
+- a shipped name uses $ARMCTL_BUILD/arms/NAME/libNAME.so when its embedded
+  content hash matches the current model file and generator (make keeps it
+  current), else falls back to the cache;
+- otherwise the arm is generated and compiled into the cache
+  ($ARMCTL_CACHE or ~/.cache/armctl/arms/<key>, key = sha256 of model file +
+  generator sources). It is built in a private temporary directory and moved
+  into place with an atomic rename, so concurrent loads are safe (the loser
+  of the race uses the winner's copy).
+
+Frame names: body frames by body name (MuJoCo xpos/xmat), "<body>:com" for
+the centre-of-mass / principal-axis frame (xipos/ximat), "<joint>:anchor"
+(xanchor, with the body's orientation), sites by name (site_xpos/site_xmat).
+
+Differences from abr_control (see codegen/README.md): g HOLDS the arm
+(+g; abr_control's g is subtracted), J of a body name is the body frame's
+(abr_control's link names are COM frames: use "<body>:com"), quaternions
+have w >= 0, everything is float64.
+"""
+import ctypes
+import math
+import os
+import pathlib
+import shutil
+import sys
+import tempfile
+
+import numpy as np
+
+from . import _lib
+
+REPO = _lib.REPO
+MODELS = REPO / "sim" / "models"
+KINDS = ("body", "com", "joint", "site")
+
+_dp = ctypes.POINTER(ctypes.c_double)
+_TF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, ctypes.c_int, _dp)
+_JF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, ctypes.c_int, _dp, _dp)
+_DJF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, _dp, ctypes.c_int, _dp, _dp)
+_MF = ctypes.CFUNCTYPE(None, _dp, _dp)
+_CF = ctypes.CFUNCTYPE(None, _dp, _dp, _dp)
+_OF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, _dp, ctypes.c_int, _dp, _dp, _dp, _dp, _dp, _dp)
+
+
+class _Model(ctypes.Structure):
+    """Mirror of armctl_model (core/include/armctl/model.h); keep in step."""
+    _fields_ = [("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
+                ("ndof", ctypes.c_int), ("nframes", ctypes.c_int), ("ee_frame", ctypes.c_int),
+                ("frame_names", ctypes.POINTER(ctypes.c_char_p)), ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
+                ("joint_names", ctypes.POINTER(ctypes.c_char_p)), ("joint_types", ctypes.POINTER(ctypes.c_int)),
+                ("joint_limited", ctypes.POINTER(ctypes.c_int)),
+                ("q_min", _dp), ("q_max", _dp), ("tau_max", _dp), ("q_rest", _dp),
+                ("armature", _dp), ("damping", _dp), ("gravity", ctypes.c_double * 3),
+                ("T", _TF), ("J", _JF), ("dJ", _DJF), ("M", _MF), ("g", _MF), ("C", _CF), ("Cdq", _CF),
+                ("osc_terms", _OF)]
+
+
+def _codegen():
+    if str(REPO) not in sys.path:
+        sys.path.insert(0, str(REPO))
+    import codegen.build
+    return codegen.build
+
+
+def cache_root():
+    env = os.environ.get("ARMCTL_CACHE")
+    if env:
+        return pathlib.Path(env)
+    return pathlib.Path.home() / ".cache" / "armctl" / "arms"
+
+
+def _arm_name(path):
+    name = pathlib.Path(path).name.split(".")[0]
+    name = "".join(ch if (ch.isalnum() or ch == "_") else "_" for ch in name)
+    return ("arm_" + name) if name[:1].isdigit() else name
+
+
+def _read_hash(so, name):
+    try:
+        lib = ctypes.CDLL(str(so))
+        d = _Model.in_dll(lib, name + "_model")
+        return lib, d.source_hash.decode()
+    except OSError:
+        return None, None
+
+
+def _locate(path, name, ee, build_first):
+    """(ctypes lib, name) of the compiled arm for model file `path`."""
+    cb = _codegen()
+    key = cb.source_key(path)
+    if ee != "EE":
+        import hashlib
+        key = hashlib.sha256((key + "\0ee=" + ee).encode()).hexdigest()
+    if build_first and ee == "EE":
+        so = _lib.build_dir() / "arms" / name / ("lib%s.so" % name)
+        if so.exists():
+            lib, h = _read_hash(so, name)
+            if h == key:
+                return lib, key
+    root = cache_root()
+    final = root / key
+    so = final / ("lib%s.so" % name)
+    if not so.exists():
+        root.mkdir(parents=True, exist_ok=True)
+        tmp = pathlib.Path(tempfile.mkdtemp(prefix=".tmp-" + name + "-", dir=root))
+        try:
+            cb.generate(path, name, tmp, ee=ee, shared=True, progress=False, key=key)
+            try:
+                os.rename(tmp, final)
+            except OSError:
+                if not so.exists():
+                    raise
+        finally:
+            if tmp.exists():
+                shutil.rmtree(tmp, ignore_errors=True)
+    return ctypes.CDLL(str(so)), key
+
+
+def load(name_or_path, ee="EE"):
+    """An Arm for a shipped arm name (sim/models/NAME.xml) or any model file path."""
+    s = str(name_or_path)
+    p = pathlib.Path(s)
+    if not p.exists() and (MODELS / (s + ".xml")).exists() and os.sep not in s:
+        path = MODELS / (s + ".xml")
+        name = s
+        build_first = True
+    else:
+        if not p.exists():
+            raise FileNotFoundError("armctl.arms.load: %s is neither a shipped arm (%s) nor a file"
+                                    % (s, ", ".join(sorted(x.stem for x in MODELS.glob("*.xml")))))
+        path = p.resolve()
+        name = _arm_name(p)
+        build_first = path.parent == MODELS.resolve() and path.suffix == ".xml"
+    lib, key = _locate(path, name, ee, build_first)
+    return Arm(lib, name, str(path), ee)
+
+
+def _vec(x, n, what):
+    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1))
+    if a.size != n:
+        raise ValueError("%s has %d elements, the arm needs %d" % (what, a.size, n))
+    return a
+
+
+def _ptr(a):
+    return a.ctypes.data_as(_dp)
+
+
+class Arm:
+    """One generated arm. Methods take q (and dq) of length ndof; frames by name."""
+
+    def __init__(self, lib, name, source, ee="EE"):
+        self._lib = lib
+        self._d = _Model.in_dll(lib, name + "_model")
+        d = self._d
+        n = self.ndof = d.ndof
+        self.name = name
+        self.source = source
+        self.ee_site = ee
+        self.frames = [d.frame_names[i].decode() for i in range(d.nframes)]
+        self.frame_kinds = [KINDS[d.frame_kinds[i]] for i in range(d.nframes)]
+        self._fid = {f: i for i, f in enumerate(self.frames)}
+        self.ee_frame = self.frames[d.ee_frame]
+        self.joint_names = [d.joint_names[i].decode() for i in range(n)]
+        self.joint_types = ["hinge" if d.joint_types[i] == 0 else "slide" for i in range(n)]
+        self.joint_limited = np.array([bool(d.joint_limited[i]) for i in range(n)])
+        self.q_min = np.array([d.q_min[i] for i in range(n)])
+        self.q_max = np.array([d.q_max[i] for i in range(n)])
+        self.tau_max = np.array([d.tau_max[i] for i in range(n)])
+        self.q_rest = np.array([d.q_rest[i] for i in range(n)])
+        self.armature = np.array([d.armature[i] for i in range(n)])
+        self.damping = np.array([d.damping[i] for i in range(n)])
+        self.gravity = np.array(list(d.gravity))
+        self.source_hash = d.source_hash.decode()
+        self.has_derivatives = bool(d.dJ) and bool(d.C)
+
+    def __repr__(self):
+        return "<armctl arm %s: %d dof, %d frames>" % (self.name, self.ndof, len(self.frames))
+
+    def frame_id(self, name):
+        try:
+            return self._fid[name]
+        except KeyError:
+            raise KeyError("%r is not a frame of %s; frames: %s" % (name, self.name, ", ".join(self.frames))) \
+                from None
+
+    def _q(self, q):
+        return _vec(q, self.ndof, "q")
+
+    def _dq(self, dq):
+        return _vec(dq, self.ndof, "dq")
+
+    def _off(self, x):
+        return None if x is None else _vec(x, 3, "x (offset)")
+
+    # ---- kinematics
+    def T(self, name, q):
+        """World <- frame homogeneous transform (4 x 4)."""
+        f = self.frame_id(name)
+        q = self._q(q)
+        out = np.zeros((4, 4))
+        self._d.T(_ptr(q), f, _ptr(out))
+        return out
+
+    def Tx(self, name, q, x=None):
+        """World position of the frame origin, or of point x given in frame coordinates."""
+        T = self.T(name, q)
+        if x is None:
+            return T[:3, 3].copy()
+        x = self._off(x)
+        return T[:3, :3] @ x + T[:3, 3]
+
+    def R(self, name, q):
+        """World <- frame rotation (3 x 3)."""
+        return self.T(name, q)[:3, :3].copy()
+
+    def quaternion(self, name, q):
+        """Orientation of the frame as a unit quaternion [w x y z], w >= 0."""
+        R = np.ascontiguousarray(self.R(name, q))
+        out = np.zeros(4)
+        lib = None
+        try:
+            lib = _lib.lib()
+        except OSError:
+            lib = None
+        if lib is not None and hasattr(lib, "armctl_rot_mat_to_quat"):
+            rc = lib.armctl_rot_mat_to_quat(_ptr(R), _ptr(out))
+            if rc != 0:
+                raise ValueError("armctl_rot_mat_to_quat failed (%d)" % rc)
+            return out
+        # Fallback when libarmctl is not built: same convention (w >= 0).
+        tr = np.trace(R)
+        w = math.sqrt(max(0.0, 1 + tr)) / 2
+        x = math.copysign(math.sqrt(max(0.0, 1 + R[0, 0] - R[1, 1] - R[2, 2])) / 2, R[2, 1] - R[1, 2])
+        y = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] + R[1, 1] - R[2, 2])) / 2, R[0, 2] - R[2, 0])
+        z = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] - R[1, 1] + R[2, 2])) / 2, R[1, 0] - R[0, 1])
+        out[:] = (w, x, y, z)
+        return out / np.linalg.norm(out)
+
+    def J(self, name, q, x=None):
+        """Geometric Jacobian (6 x ndof, rows vx vy vz wx wy wz) of the frame origin or point x."""
+        f = self.frame_id(name)
+        q = self._q(q)
+        x = self._off(x)
+        out = np.zeros((6, self.ndof))
+        self._d.J(_ptr(q), f, None if x is None else _ptr(x), _ptr(out))
+        return out
+
+    def dJ(self, name, q, dq, x=None):
+        """Time derivative of J(name, q, x) along dq (6 x ndof)."""
+        if not self._d.dJ:
+            raise NotImplementedError("%s was generated without dJ" % self.name)
+        f = self.frame_id(name)
+        q, dq, x = self._q(q), self._dq(dq), self._off(x)
+        out = np.zeros((6, self.ndof))
+        self._d.dJ(_ptr(q), _ptr(dq), f, None if x is None else _ptr(x), _ptr(out))
+        return out
+
+    # ---- dynamics
+    def M(self, q):
+        """Joint-space inertia (ndof x ndof), without armature."""
+        q = self._q(q)
+        out = np.zeros((self.ndof, self.ndof))
+        self._d.M(_ptr(q), _ptr(out))
+        return out
+
+    def g(self, q):
+        """Torque that HOLDS the arm against gravity (+g; abr_control's g has the other sign)."""
+        q = self._q(q)
+        out = np.zeros(self.ndof)
+        self._d.g(_ptr(q), _ptr(out))
+        return out
+
+    def Cdq(self, q, dq):
+        """Coriolis and centripetal torque C(q, dq) dq."""
+        q, dq = self._q(q), self._dq(dq)
+        out = np.zeros(self.ndof)
+        self._d.Cdq(_ptr(q), _ptr(dq), _ptr(out))
+        return out
+
+    def C(self, q, dq):
+        """Coriolis matrix in Christoffel form (C dq = Cdq, dM/dt - 2C skew-symmetric)."""
+        if not self._d.C:
+            raise NotImplementedError("%s was generated without C" % self.name)
+        q, dq = self._q(q), self._dq(dq)
+        out = np.zeros((self.ndof, self.ndof))
+        self._d.C(_ptr(q), _ptr(dq), _ptr(out))
+        return out
+
+    def osc_terms(self, name, q, dq, x=None):
+        """(T, J, M, g, Cdq) of one frame in one fused call."""
+        f = self.frame_id(name)
+        q, dq, x = self._q(q), self._dq(dq), self._off(x)
+        n = self.ndof
+        T, J, M, g, c = np.zeros((4, 4)), np.zeros((6, n)), np.zeros((n, n)), np.zeros(n), np.zeros(n)
+        self._d.osc_terms(_ptr(q), _ptr(dq), f, None if x is None else _ptr(x),
+                          _ptr(T), _ptr(J), _ptr(M), _ptr(g), _ptr(c))
+        return T, J, M, g, c
