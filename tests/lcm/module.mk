@@ -12,7 +12,7 @@ $(LCMFILL_OBJ): tests/lcm/lcm_fill.c tests/lcm/lcm_fill.h $(LCMGEN_C_STAMP)
 
 $(LCM_PEER): tests/lcm/lcm_peer.c $(LCMFILL_OBJ) $(LIBARMLCM)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -o $@ $< $(LCMFILL_OBJ) $(LIBARMLCM) $(LCM_LIBS)
+	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -o $@ $< $(LCMFILL_OBJ) $(LIBARMLCM) $(LCM_LIBS) -lm
 
 ALL_TARGETS += $(LCM_PEER)
 PYTEST_DEPS += $(LCM_PEER)
@@ -20,3 +20,18 @@ PYTEST_DEPS += $(LCM_PEER)
 TEST_OBJS_test_lcm_types   = $(LCMFILL_OBJ) $(ARMCTL_MSG_OBJS) $(ALLOC_COUNT_OBJ) $(LIBARMLCM)
 TEST_CFLAGS_test_lcm_types = $(LCMTYPES_CFLAGS) $(ALLOC_COUNT_CFLAGS) -Itests/lcm -Icore/daemon
 TEST_LIBS_test_lcm_types   = $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)
+
+# make bench: decode+check cost, and the STATE -> COMMAND round trip over udpm
+# (inside a private network namespace, like every udpm test).
+LCM_BENCH := $(BUILD)/tests/lcm/lcm_bench
+$(LCM_BENCH): tests/lcm/lcm_bench.c $(ARMCTL_MSG_OBJS) $(LIBARMLCM)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -Icore/daemon -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(LCM_LIBS) -lm
+
+.PHONY: bench-lcm
+bench-lcm: $(LCM_BENCH)
+	@$(LCM_BENCH) decode
+	@tests/netns-run $(LCM_BENCH) pingpong 2000
+
+ALL_TARGETS += $(LCM_BENCH)
+BENCH_RUNS  += bench-lcm
