@@ -304,6 +304,7 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
     if (p->K < 1)
         p->K = 1;
     p->k = 0;
+    p->seg = 0;
     p->planned = 1;
     return ARMCTL_OK;
 }
@@ -337,18 +338,28 @@ static void schedule(const armctl_path *p, double t, double *s, double *v)
         *s = p->D;
 }
 
-/* Position at arc length s and the unit tangent of its polyline segment. */
-static void curve(const armctl_path *p, double s, double pos[3], double tan[3])
+/* Position at arc length s and the unit tangent of its polyline segment.
+ * *hint (may be NULL) is a segment index to start from: streaming passes
+ * the previous row's segment, so a row costs O(1) instead of a bisection. */
+static void curve(const armctl_path *p, double s, double pos[3], double tan[3], int *hint)
 {
     const double *tb = p->table;
     int lo = 0, hi = p->n_pts - 1;
-    while (hi - lo > 1) {   /* invariant: tb[lo].s <= s, and s < tb[hi].s unless hi is last */
-        int mid = (lo + hi) / 2;
-        if (tb[4 * mid] <= s)
-            lo = mid;
-        else
-            hi = mid;
+    if (hint && *hint >= 0 && *hint < hi && tb[4 * *hint] <= s) {
+        lo = *hint;   /* walk forward from the hint while the next sample is <= s */
+        while (lo + 1 < hi && tb[4 * (lo + 1)] <= s)
+            lo++;
+    } else {
+        while (hi - lo > 1) {   /* invariant: tb[lo].s <= s, and s < tb[hi].s unless hi is last */
+            int mid = (lo + hi) / 2;
+            if (tb[4 * mid] <= s)
+                lo = mid;
+            else
+                hi = mid;
+        }
     }
+    if (hint)
+        *hint = lo;
     while (lo > 0 && !(tb[4 * (lo + 1)] > tb[4 * lo]))
         lo--;   /* zero-length segments at the end: use the last real one */
     const double *a = tb + 4 * lo, *b = a + 4;
@@ -373,7 +384,8 @@ static double wrap_pi(double x)
     return x;
 }
 
-int armctl_path_sample(const armctl_path *p, double t, double row[])
+/* armctl_path_sample with a segment hint (NULL: bisection). */
+static int sample_hint(const armctl_path *p, double t, double row[], int *hint)
 {
     assert(p && row);
     if (!p->planned)
@@ -388,7 +400,7 @@ int armctl_path_sample(const armctl_path *p, double t, double row[])
         memcpy(row, p->start, 3 * sizeof(double));
         row[3] = row[4] = row[5] = 0.0;
     } else {
-        curve(p, s, row, tan);
+        curve(p, s, row, tan, hint);
         for (int i = 0; i < 3; i++)
             row[3 + i] = v * tan[i];
     }
@@ -418,6 +430,11 @@ int armctl_path_sample(const armctl_path *p, double t, double row[])
     for (int i = 0; i < 3; i++)
         row[9 + i] = p->theta > 0.0 ? wrap_pi(eb[i] - ea[i]) / (fb - fa) * fdot : 0.0;
     return ARMCTL_OK;
+}
+
+int armctl_path_sample(const armctl_path *p, double t, double row[])
+{
+    return sample_hint(p, t, row, NULL);
 }
 
 int armctl_path_sample_quat(const armctl_path *p, double t, double q[4])
@@ -459,6 +476,19 @@ double armctl_path_row_time(const armctl_path *p, int k)
     return k >= p->K ? p->T_total : (double)k * p->vel.dt;
 }
 
+int armctl_path_write_times(const armctl_path *p, double out[], size_t n)
+{
+    assert(p);
+    if (!p->planned)
+        return ARMCTL_ESTATE;
+    if (n < (size_t)p->K + 1)
+        return ARMCTL_ESIZE;
+    assert(out);
+    for (int k = 0; k <= p->K; k++)
+        out[k] = armctl_path_row_time(p, k);
+    return ARMCTL_OK;
+}
+
 double armctl_path_cruise_velocity(const armctl_path *p)
 {
     assert(p);
@@ -470,7 +500,9 @@ int armctl_path_next(armctl_path *p, double row[])
     assert(p && row);
     if (!p->planned)
         return ARMCTL_ESTATE;
-    int rc = armctl_path_sample(p, armctl_path_row_time(p, p->k), row);
+    if (p->k == 0)
+        p->seg = 0;
+    int rc = sample_hint(p, armctl_path_row_time(p, p->k), row, &p->seg);
     if (p->k < p->K)
         p->k++;
     return rc;
@@ -480,6 +512,7 @@ void armctl_path_reset(armctl_path *p)
 {
     assert(p);
     p->k = 0;
+    p->seg = 0;
 }
 
 int armctl_path_write(const armctl_path *p, double out[], size_t n_rows)
@@ -490,9 +523,9 @@ int armctl_path_write(const armctl_path *p, double out[], size_t n_rows)
     if (n_rows < (size_t)p->K + 1)
         return ARMCTL_ESIZE;
     assert(out);
-    int len = armctl_path_row_len(p);
+    int len = armctl_path_row_len(p), seg = 0;
     for (int k = 0; k <= p->K; k++) {
-        int rc = armctl_path_sample(p, armctl_path_row_time(p, k), out + (size_t)k * len);
+        int rc = sample_hint(p, armctl_path_row_time(p, k), out + (size_t)k * len, &seg);
         if (rc)
             return rc;
     }

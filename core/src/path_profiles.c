@@ -289,6 +289,11 @@ int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double accel
         return ARMCTL_EINVAL;
     }
     v->n_sigma = n_sigma;
+    v->g_h = 0.5 * n_sigma * n_sigma;
+    v->g_eh = exp(-v->g_h);
+    v->g_den = -expm1(-v->g_h);
+    v->g_erf = erf(n_sigma / PATH_SQRT2);
+    v->g_k = sqrt(PATH_PI / 2.0) / n_sigma;
     v->shape_mean = armctl_path_vel_shape_integral(v, 1.0);
     return ARMCTL_OK;
 }
@@ -307,8 +312,7 @@ double armctl_path_vel_shape(const armctl_path_vel_profile *v, double tau)
     /* (e^(-h (tau-1)^2) - e^(-h)) / (1 - e^(-h)), h = n^2/2, written with
      * expm1 so that it stays accurate for small n:
      * numerator = e^(-h) expm1(h tau (2 - tau)), denominator = -expm1(-h). */
-    double h = 0.5 * v->n_sigma * v->n_sigma;
-    return exp(-h) * expm1(h * tau * (2.0 - tau)) / -expm1(-h);
+    return v->g_eh * expm1(v->g_h * tau * (2.0 - tau)) / v->g_den;
 }
 
 double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double tau)
@@ -318,9 +322,8 @@ double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double t
     if (v->kind == ARMCTL_PATH_VEL_LINEAR)
         return 0.5 * tau * tau;
     /* int_0^tau e^(-n^2 (u-1)^2 / 2) du = sqrt(pi/2)/n (erf(n/sqrt2) - erf(n(1-tau)/sqrt2)) */
-    double n = v->n_sigma, h = 0.5 * n * n;
-    double gauss = sqrt(PATH_PI / 2.0) / n * (erf(n / PATH_SQRT2) - erf(n * (1.0 - tau) / PATH_SQRT2));
-    return (gauss - exp(-h) * tau) / -expm1(-h);
+    double gauss = v->g_k * (v->g_erf - erf(v->n_sigma * (1.0 - tau) / PATH_SQRT2));
+    return (gauss - v->g_eh * tau) / v->g_den;
 }
 
 double armctl_path_vel_ramp_time(const armctl_path_vel_profile *v, double v0, double v1)

@@ -17,7 +17,6 @@ ALL_TARGETS += $(BENCH_PATH_BIN)
 
 .PHONY: bench-path
 bench-path: $(BENCH_PATH_BIN) $(BUILD)/libarmctl.so
-	@$(BENCH_PATH_BIN)
 	@$(PY) tools/bench/bench_path.py
 
 BENCH_RUNS += bench-path

@@ -103,6 +103,8 @@ typedef struct armctl_path_vel_profile {
     double acceleration;  /* mean ramp acceleration (m/s^2, or rad/s^2) */
     double n_sigma;       /* Gaussian width (abr_control default 3) */
     double shape_mean;    /* integral of g over [0, 1]: 1/2 Linear, 0.41009 Gaussian(3) */
+    double g_h, g_eh, g_den, g_erf, g_k;  /* Gaussian constants: n^2/2, e^-h, 1 - e^-h,
+                                             erf(n/sqrt2), sqrt(pi/2)/n */
     const char *err_arg;  /* after a failed constructor: name of the bad argument */
 } armctl_path_vel_profile;
 
@@ -168,6 +170,7 @@ typedef struct armctl_path {
     double axis[3], theta;        /* world-frame rotation axis and angle from q0 to q1 */
     int K;                        /* index of the last row: rows k < K at k dt, row K at T_total */
     int k;                        /* streaming cursor */
+    int seg;                      /* streaming hint: table segment of the last row */
     const char *err_arg;          /* after a failed generate: name of the bad argument */
 } armctl_path;
 
@@ -196,6 +199,8 @@ int armctl_path_n_timesteps(const armctl_path *p);
 double armctl_path_time_to_converge(const armctl_path *p);
 /* Time (s) of row k (clamped to the last row). */
 double armctl_path_row_time(const armctl_path *p, int k);
+/* Times (s) of all rows into out; ARMCTL_ESIZE if n < n_timesteps. */
+int armctl_path_write_times(const armctl_path *p, double out[] /* n */, size_t n);
 /* The chosen cruise speed (<= max_velocity; lower for a short path). */
 double armctl_path_cruise_velocity(const armctl_path *p);
 /* Row at time t (s), clamped to [0, time_to_converge]; ARMCTL_ESTATE before a

@@ -119,7 +119,8 @@ class PathPlanner:
         self.n_timesteps = n
         self.time_to_converge = L.armctl_path_time_to_converge(p)
         self.chosen_max_velocity = L.armctl_path_cruise_velocity(p)
-        self.times = np.array([L.armctl_path_row_time(p, k) for k in range(n)])
+        self.times = np.empty(n)   # row times: k*dt, the last one at time_to_converge
+        _cpath.check(L.armctl_path_write_times(p, _cpath.dptr(self.times), n), None, "path")
         vc = self.chosen_max_velocity
         self.starting_vel_profile = self.vel_profile.generate(req.start_velocity, vc)
         self.ending_vel_profile = self.vel_profile.generate(vc, req.target_velocity)

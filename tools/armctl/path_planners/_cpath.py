@@ -68,6 +68,7 @@ _PROTOS = {
     "armctl_path_time_to_converge": ([_V], _D),
     "armctl_path_row_time": ([_V, _I], _D),
     "armctl_path_cruise_velocity": ([_V], _D),
+    "armctl_path_write_times": ([_V, _P, _S], _I),
     "armctl_path_sample": ([_V, _D, _P], _I),
     "armctl_path_sample_quat": ([_V, _D, _P], _I),
     "armctl_path_next": ([_V, _P], _I),
