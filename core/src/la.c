@@ -155,11 +155,14 @@ double armctl_la_norm(const double a[], int len)
 {
     assert(a && len >= 0);
     double m = 0.0;
-    for (int i = 0; i < len; i++)
+    for (int i = 0; i < len; i++) {
+        if (isnan(a[i]))
+            return a[i];
         if (fabs(a[i]) > m)
             m = fabs(a[i]);
-    if (m == 0.0 || !isfinite(m))
-        return m == 0.0 ? 0.0 : (isnan(m) ? m : INFINITY);
+    }
+    if (m == 0.0 || isinf(m))
+        return m;
     double s = 0.0;
     for (int i = 0; i < len; i++) {
         const double t = a[i] / m;

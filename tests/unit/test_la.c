@@ -118,6 +118,10 @@ static void test_products(void **state)
     assert_memory_equal(I, Z, sizeof Z);
     const double big[2] = {3e200, 4e200};
     assert_true(fabs(armctl_la_norm(big, 2) - 5e200) < 1e186);
+    const double nanv[2] = {NAN, 1.0}, infv[2] = {1.0, -INFINITY};
+    assert_true(isnan(armctl_la_norm(nanv, 2)) && isnan(armctl_la_norm(nanv, 1)));
+    assert_true(armctl_la_norm(infv, 2) == INFINITY);
+    assert_true(armctl_la_norm(big, 0) == 0.0);
     double S[4] = {1, 2, 4, 1};
     armctl_la_symmetrize(2, S);
     assert_true(S[1] == 3 && S[2] == 3);
