@@ -3,9 +3,12 @@
  * the same operation (mju_cholFactor/mju_cholSolve, mju_mulMatMat,
  * mju_mat2Quat, mju_mulQuat).
  *
- * Calls are timed in batches of BATCH over NIN different inputs (per-call
- * time = batch time / BATCH; clock_gettime costs tens of ns, comparable to
- * the smallest functions), so median and p99 are over batch means. Both
+ * Calls are timed in batches over NIN different inputs (per-call time =
+ * batch time / batch size; clock_gettime costs tens of ns, comparable to the
+ * smallest functions), so median and p99 are over batch means. The batch
+ * size is calibrated so a batch lasts about BATCH_US (1 call for the
+ * microsecond routines): on this shared 2-core machine longer batches
+ * catch scheduler preemptions and turn p99 into a measure of the load. Both
  * sides of a comparison do the same work: MuJoCo's Cholesky is in place, so
  * its input copy is timed too, as ours writes L from A.
  *
@@ -23,7 +26,8 @@
 #include "armctl/rot.h"
 
 #define NIN 64
-#define BATCH 32
+#define BATCH_MAX 32
+#define BATCH_US 2.0 /* target batch length: short, so few batches see a preemption */
 #define NBATCH 3000
 
 typedef struct {
@@ -51,13 +55,17 @@ typedef void (*bench_fn)(inputs *in, int i);
 static void run(inputs *in, bench_fn f, double *med, double *p99)
 {
     double *t = in->t;
-    for (int w = 0; w < 200; w++) /* warm up caches and branch predictors */
+    const double w0 = now_us();
+    for (int w = 0; w < 200; w++) /* warm up caches and branch predictors; calibrate */
         f(in, w % NIN);
+    const double per_call = (now_us() - w0) / 200;
+    int batch = (int)(BATCH_US / (per_call > 1e-3 ? per_call : 1e-3));
+    batch = batch < 1 ? 1 : (batch > BATCH_MAX ? BATCH_MAX : batch);
     for (int k = 0; k < NBATCH; k++) {
         const double t0 = now_us();
-        for (int j = 0; j < BATCH; j++)
-            f(in, (k * BATCH + j) % NIN);
-        t[k] = (now_us() - t0) / BATCH;
+        for (int j = 0; j < batch; j++)
+            f(in, (k * batch + j) % NIN);
+        t[k] = (now_us() - t0) / batch;
     }
     qsort(t, NBATCH, sizeof t[0], cmp);
     *med = t[NBATCH / 2];
