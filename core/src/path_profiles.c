@@ -282,9 +282,9 @@ int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double accel
         v->err_arg = "n_sigma";
         return ARMCTL_ENONFINITE;
     }
-    /* Below ~1e-3 the shape is numerically the linear ramp and the closed
-     * forms lose digits; above ~37 e^(-n^2/2) underflows harmlessly. */
-    if (!(n_sigma >= 1e-3)) {
+    /* Below ~1e-3 the closed forms lose digits (the shape is then the
+     * linear ramp anyway); above ~37 e^(n^2/2) overflows in the shape. */
+    if (!(n_sigma >= 1e-3 && n_sigma <= 30.0)) {
         v->err_arg = "n_sigma";
         return ARMCTL_EINVAL;
     }

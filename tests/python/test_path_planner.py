@@ -81,6 +81,9 @@ def test_random_reaches(case):
     for t in (0.25 * T_up, 0.5 * T_up, 0.9 * T_up):
         if T_up > 0:
             assert np.linalg.norm(planner.sample(t)[3:6]) < vc
+    # exactly at T_up the speed is the cruise speed, and again at T_total - T_down
+    assert np.linalg.norm(planner.sample(T_up)[3:6]) == pytest.approx(vc, abs=1e-12)
+    assert np.linalg.norm(planner.sample(planner.time_to_converge - T_down)[3:6]) == pytest.approx(vc, abs=1e-12)
     if planner.time_to_converge - T_down - T_up > 1e-9:
         mid = planner.sample(T_up + 0.5 * (planner.time_to_converge - T_down - T_up))
         assert np.linalg.norm(mid[3:6]) == pytest.approx(vc, abs=1e-12)
@@ -383,6 +386,8 @@ def test_bad_input_named():
         vp.Linear(dt=-1e-3)
     with pytest.raises(ValueError, match="n_sigma"):
         vp.Gaussian(n_sigma=0)
+    with pytest.raises(ValueError, match="n_sigma"):
+        vp.Gaussian(n_sigma=100)
     with pytest.raises(ValueError, match="cycles"):
         pp.SinCurve(axes=["x"], cycles=[1.5, 1, 1])
     with pytest.raises(ValueError, match="axes"):

@@ -108,6 +108,8 @@ typedef struct armctl_path_vel_profile {
     const char *err_arg;  /* after a failed constructor: name of the bad argument */
 } armctl_path_vel_profile;
 
+/* dt > 0, acceleration > 0 (else ARMCTL_EINVAL, err_arg names it); the
+ * Gaussian's n_sigma must be in [1e-3, 30]. */
 int armctl_path_vel_linear(armctl_path_vel_profile *v, double dt, double acceleration);
 int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double acceleration,
                              double n_sigma);
