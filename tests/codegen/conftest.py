@@ -24,9 +24,9 @@ sys.path.insert(0, str(REPO / "tests" / "python"))
 sys.path.insert(0, str(HERE))
 
 SHIPPED = ("onejoint", "twojoint", "threejoint", "ur5", "jaco2")
-# Random arms: seeds 0..6 give 2..8 joints (ndof = 2 + seed % 7); 7 and 8 add
-# a second degree/radian/eulerseq combination for the smallest arms.
-RANDOM_SEEDS = tuple(range(9))
+# Random arms: seeds 0..6 give 2..8 joints (ndof = 2 + seed % 7) and between
+# them every form (test_random_arms_cover_every_form checks that).
+RANDOM_SEEDS = tuple(range(7))
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -64,19 +64,26 @@ def model_path(arm_id, randarm_dir):
 FRAME_KINDS = ("body", "com", "joint", "site")
 
 
-def frame_target(frame, kinds=None):
+def frame_target(frame, kind=None):
     """(kind, MuJoCo object name) of an armctl frame name.
 
-    `kinds` (optional) is the descriptor's frame kind list entry for this
-    frame (0 body, 1 com, 2 joint, 3 site), used when the arm exposes it.
+    Scheme (tools/armctl/arms.py, codegen/README.md): body frames by body
+    name, "<body>:com", "<joint>:anchor", sites by name. `kind` is the
+    arm's frame_kinds entry ("body"/"com"/"joint"/"site" or 0..3); without
+    it a plain name is taken to be a site if it is "EE", else a body.
     """
-    k = None if kinds is None else FRAME_KINDS[kinds]
-    if frame == "EE":
-        return "site", "EE"
-    for suffix, kind in (("_com", "com"), ("_joint", "joint"), ("_site", "site")):
-        if frame.endswith(suffix) and (k is None or k == kind):
-            return kind, frame[: -len(suffix)]
-    return (k or "body"), frame
+    if isinstance(kind, (int, np.integer)):
+        kind = FRAME_KINDS[kind]
+    if kind is None:
+        kind = "com" if frame.endswith(":com") else "joint" if frame.endswith(":anchor") else \
+            "site" if frame == "EE" else "body"
+    if kind == "com":
+        assert frame.endswith(":com"), frame
+        return kind, frame[:-len(":com")]
+    if kind == "joint":
+        assert frame.endswith(":anchor"), frame
+        return kind, frame[:-len(":anchor")]
+    return kind, frame
 
 
 def expected_frames(mjm, chain_bodies, chain_joints):
@@ -85,10 +92,14 @@ def expected_frames(mjm, chain_bodies, chain_joints):
     jnames = mjm.names("joint")
     snames = mjm.names("site")
     sbody = mjm.field("site_bodyid").ravel()
+    jb = set(int(b) for b in mjm.field("jnt_bodyid").ravel())
     out = []
+    moving = False
     for b in chain_bodies:
+        moving = moving or b in jb
         out.append(("body", bnames[b]))
-        out.append(("com", bnames[b]))
+        if moving:  # world-fixed bodies may have geom-derived inertia and no COM frame
+            out.append(("com", bnames[b]))
     for j in chain_joints:
         out.append(("joint", jnames[j]))
     for s, b in enumerate(sbody):

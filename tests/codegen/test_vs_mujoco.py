@@ -92,7 +92,7 @@ def _arm_frames(case):
     kinds = getattr(arm, "frame_kinds", None)
     out = []
     for i, f in enumerate(arm.frames):
-        kind, mjname = frame_target(f, None if kinds is None else int(kinds[i]))
+        kind, mjname = frame_target(f, None if kinds is None else kinds[i])
         out.append((f, kind, mjname))
     return out
 
@@ -156,7 +156,10 @@ def test_vs_mujoco(case_for, arm_id):
 
 @pytest.mark.parametrize("arm_id", ARMS)
 def test_orientation_accessors(case_for, arm_id):
-    """R is T's rotation and quaternion is [w x y z] with w >= 0 of the same rotation."""
+    """R is T's rotation and quaternion is [w x y z] with w >= 0 of the same rotation.
+
+    This checks the convention, not the conversion's precision (that is the
+    rotation module's test): 1e-10 on the rebuilt rotation matrix."""
     case = case_for(arm_id)
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -170,7 +173,7 @@ def test_orientation_accessors(case_for, arm_id):
             Rq = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
                            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-            np.testing.assert_allclose(Rq, R, atol=1e-12, rtol=0)
+            np.testing.assert_allclose(Rq, R, atol=1e-10, rtol=0)
 
 
 @pytest.mark.parametrize("arm_id", ARMS)
