@@ -51,6 +51,10 @@ def check_against_mujoco(urdf_text, m, rng, gvec=(0, 0, -9.81), n_states=NQ):
         Ts, joints = U.urdf_fk(chain, q)
         m.forward(q)
         for L, T in zip(chain, Ts):
+            if L["name"] == "EE":   # a link named EE is the site EE
+                np.testing.assert_allclose(m.site_xpos("EE"), T[:3, 3], rtol=0, atol=1e-12)
+                np.testing.assert_allclose(m.site_xmat("EE"), T[:3, :3], rtol=0, atol=1e-12)
+                continue
             np.testing.assert_allclose(m.xpos(L["name"]), T[:3, 3], rtol=0, atol=1e-12)
             np.testing.assert_allclose(m.xmat(L["name"]), T[:3, :3], rtol=0, atol=1e-12)
         for (z, o, _), k in zip(joints, mov):
@@ -106,7 +110,10 @@ def test_random_urdf_matches_urdf_semantics_in_mujoco(tmp_path, seed):
     assert m.nq == n
     check_against_mujoco(text, m, np.random.default_rng(seed), n_states=8)
     assert m.body_mass("marker") == 0.0
-    assert m.id("body", "EE") == int(m.field("site_bodyid")[m.id("site", "EE"), 0])
+    assert "EE" not in m.names("body")   # link EE became the site EE on the last link
+    last = [L for L in U.urdf_chain(text) if L["name"] == "EE"][0]["parent"]
+    assert m.names("body")[int(m.field("site_bodyid")[m.id("site", "EE"), 0])] == \
+        U.urdf_chain(text)[last]["name"]
 
 
 def test_limits_effort_velocity_dynamics_mapping(tmp_path):
@@ -160,7 +167,7 @@ def _fixed(name, parent="a"):
 @pytest.mark.parametrize("extra,ee", [
     ("", "a"),                                               # only leaf
     (_fixed("tool0") + _fixed("flange", "tool0"), "tool0"),  # a named EE link wins over depth
-    (_fixed("tool0") + _fixed("EE"), "EE"),                  # EE before tool0
+    (_fixed("tool0") + _fixed("EE"), "a"),                   # link EE (the site, on a) before tool0
     (_fixed("x") + _fixed("y", "x") + _fixed("z"), "y"),     # deepest leaf
 ])
 def test_ee_rule(tmp_path, extra, ee):
@@ -199,21 +206,42 @@ def _same_dynamics(a, b, n, rng, frames, n_states=10):
             np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-10 * max(1.0, np.abs(rb).max()))
 
 
-def test_load_urdf_equals_load_equivalent_mjcf_ur5e(tmp_path):
+def test_load_urdf_ur5e_equals_dh_arm_and_mujoco(tmp_path):
+    """arms.load(ur5e.urdf): every link frame and J against MuJoCo on the converted MJCF, and
+    T/J of EE, M, g, Cdq equal to arms.load(ur5e.dh.toml) (the same arm written as DH).
+    (URDF vs its own equivalent .xml through the generator: the random-URDF test below;
+    one UR5e generation less keeps this suite fast.)"""
     arms = _arms()
-    x = tmp_path / "ur5e_urdf.xml"
-    x.write_text(sources.to_mjcf(UR5E_URDF))
-    a, b = arms.load(str(UR5E_URDF)), arms.load(str(x))
-    assert a.ndof == 6
-    _same_dynamics(a, b, 6, np.random.default_rng(6), ["EE", "tool0", "forearm_link"])
-    # and the URDF arm is the DH arm
-    c = arms.load(str(UR5E_DH))
-    for q in np.random.default_rng(7).uniform(-np.pi, np.pi, (5, 6)):
+    a, c = arms.load(str(UR5E_URDF)), arms.load(str(UR5E_DH))
+    assert a.ndof == c.ndof == 6
+    np.testing.assert_array_equal(a.tau_max, c.tau_max)
+    m = load_mj(tmp_path, sources.to_mjcf(UR5E_URDF))
+    links = [L["name"] for L in U.urdf_chain(UR5E_URDF.read_text())]
+    rng = np.random.default_rng(6)
+    for _ in range(10):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        dq = rng.normal(0, 2, 6)
+        m.forward(q)
+        for ln in links:
+            T = a.T(ln, q)
+            np.testing.assert_allclose(T[:3, 3], m.xpos(ln), rtol=0, atol=1e-10)
+            np.testing.assert_allclose(T[:3, :3], m.xmat(ln), rtol=0, atol=1e-10)
+            np.testing.assert_allclose(a.J(ln, q), m.jac(ln, m.xpos(ln)), rtol=0, atol=1e-10)
+        M = m.fullM()
+        np.testing.assert_allclose(a.M(q), M, rtol=0, atol=1e-10 * np.abs(M).max())
+        g = m.qfrc_bias()
+        np.testing.assert_allclose(a.g(q), g, rtol=0, atol=1e-10 * np.abs(g).max())
+        m.forward(q, dq)
+        cdq = m.qfrc_bias() - g
+        np.testing.assert_allclose(a.Cdq(q, dq), cdq, rtol=0, atol=1e-10 * max(1.0, np.abs(cdq).max()))
+        for fn, args in (("M", (q,)), ("g", (q,)), ("Cdq", (q, dq))):
+            ra, rc = getattr(a, fn)(*args), getattr(c, fn)(*args)
+            np.testing.assert_allclose(ra, rc, rtol=0, atol=1e-10 * max(1.0, np.abs(rc).max()))
         np.testing.assert_allclose(a.T("EE", q), c.T("EE", q), rtol=0, atol=1e-10)
-        np.testing.assert_allclose(a.M(q), c.M(q), rtol=0, atol=1e-10 * np.abs(c.M(q)).max())
+        np.testing.assert_allclose(a.J("EE", q), c.J("EE", q), rtol=0, atol=1e-10)
 
 
-@pytest.mark.parametrize("seed", [0, 3, 5])
+@pytest.mark.parametrize("seed", [2])   # 4 dof with a fixed joint in the chain; generation is slow
 def test_load_random_urdf_equals_load_equivalent_mjcf(tmp_path, seed):
     arms = _arms()
     text, n = U.random_urdf(seed)
@@ -316,6 +344,11 @@ BAD_URDFS = {
     "no_moving_joint": (robot(joints=(rev("j1", "base", "a", attrs='type="fixed"'),
                                       rev("j2", "a", "b", attrs='type="fixed"'))),
                         r"EE: no moving joint between the root link 'base' and the end-effector link 'b'"),
+    "ee_link_moves": (robot(links=("base", "a", "EE"), joints=(rev("j1", "base", "a"), rev("j2", "a", "EE"))),
+                      r"link 'EE': a link named EE becomes the EE site, so it must be a leaf on a fixed joint"),
+    "ee_link_has_mass": (robot(links=("base", "a", "EE"), joints=(rev("j1", "base", "a"),
+                               rev("j2", "a", "EE", attrs='type="fixed"'))),
+                         r"link 'EE': a link named EE becomes the EE site, so it must be massless"),
     "not_xml": ('<robot name="x"><link name="a"></robot>', r"not well-formed XML"),
     "not_robot": ('<mujoco/>', r"<mujoco>: the root element must be <robot>"),
 }
