@@ -63,6 +63,21 @@ def test_svd_rank_deficient_orthonormal(m, n, r):
     np.testing.assert_allclose(s, np.linalg.svd(A, compute_uv=False), rtol=0, atol=1e-12 * scale)
 
 
+def test_svd_graded_relative_accuracy():
+    """A = B D with B well conditioned, D spanning 15 decades: every singular value to
+    relative 1e-14 against a 60-digit mpmath SVD (an absolute-error method could
+    only promise eps * s_max, i.e. nothing for the smallest)."""
+    mp = pytest.importorskip("mpmath")
+    mp.mp.dps = 60
+    for m, n in ((6, 4), (7, 7), (4, 9)):
+        k = min(m, n)
+        B = rand_well(m, n)
+        D = np.diag(np.logspace(0, -15, n))
+        A = B @ D
+        ref = np.sort([float(x) for x in mp.svd_r(mp.matrix(A.tolist()), compute_uv=False)])[::-1]
+        np.testing.assert_allclose(la.svd(A)[1], ref[:k], rtol=1e-14, atol=0)
+
+
 @pytest.mark.parametrize("m,n", SIZES)
 def test_pinv_matches_numpy_and_penrose(m, n):
     for _ in range(20):
@@ -83,7 +98,7 @@ def test_pinv_rcond_semantics_match_numpy():
     s = np.array([10.0, 1.0, 1e-2, 1e-4, 1e-6, 1e-9])
     A = Q1 @ np.diag(s) @ Q2.T
     s_c = la.svd(A)[1]  # our singular values of the rounded A
-    for rcond in (1e-15, 1e-12, 1e-8, 1e-6, 1e-3, 0.5, 1.0, 0.0):
+    for rcond in (1e-15, 1e-12, 3e-8, 3e-6, 3e-4, 0.5, 1.0, 0.0):  # cuts between the s values
         X = la.pinv(A, rcond=rcond)
         kept = s_c > rcond * s_c[0]
         ref = np.linalg.pinv(A, rcond=rcond)

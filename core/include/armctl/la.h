@@ -96,10 +96,10 @@ int armctl_la_inv(const double A[] /* n x n */, int n, double X[] /* n x n */);
 
 /* Thin SVD A = U diag(s) V^T by one-sided (Hestenes) Jacobi, p = min(m, n):
  * s descending and >= 0, U (m x p) and V (n x p) with orthonormal columns
- * (completed to an orthonormal set where A is rank deficient). Relative
- * accuracy of every singular value is a small multiple of eps times the
- * condition of the column scaling, better than bidiagonal QR for graded
- * matrices. U, s, V must not alias A or each other. */
+ * (completed to an orthonormal set where A is rank deficient). Small
+ * singular values keep high relative accuracy when A = B D with B well
+ * conditioned and D a column scaling (Demmel-Veselic), which is what a
+ * relative cut-off needs. U, s, V must not alias A or each other. */
 int armctl_la_svd(const double A[] /* m x n */, int m, int n, double U[] /* m x p */,
                   double s[] /* p */, double V[] /* n x p */);
 /* Moore-Penrose pseudo-inverse X (n x m) with numpy.linalg.pinv's cut-off:
