@@ -214,7 +214,7 @@ int armctl_path_next(armctl_path *p, double row[] /* row_len */);
 void armctl_path_reset(armctl_path *p);
 /* Write all rows into out; ARMCTL_ESIZE if n_rows < n_timesteps. */
 int armctl_path_write(const armctl_path *p, double out[] /* n_rows x row_len */, size_t n_rows);
-/* Orientation quaternion [w x y z] at time t (identity-free: requires an orientation plan). */
+/* Orientation quaternion [w x y z] at time t; ARMCTL_ESTATE without a plan with orientation. */
 int armctl_path_sample_quat(const armctl_path *p, double t, double q[4]);
 /* Name of the bad argument after a failed call (NULL if none), for bindings
  * that treat the structs as opaque. */
