@@ -389,3 +389,31 @@ def test_convert_cli_urdf_error(tmp_path):
                        cwd=REPO, capture_output=True, text=True)
     assert r.returncode == 1
     assert "joint 'j2' <mimic>" in r.stderr
+
+
+def test_ee_link_conflicts_with_explicit_ee(tmp_path):
+    p = tmp_path / "ee.urdf"
+    p.write_text(EE_BASE % (_fixed("EE") + _fixed("z")))
+    with pytest.raises(sources.ModelError, match=r"EE: end-effector link 'z' given, but link 'EE' exists"):
+        urdf.to_mjcf(p, ee="z")
+
+
+def test_codegen_cli_accepts_urdf_and_dh(tmp_path):
+    """`python -m codegen MODEL.urdf|.dh.toml` goes through to_mjcf (the codegen engineer's CLI)."""
+    if not (REPO / "codegen" / "__main__.py").exists():
+        pytest.skip("codegen CLI not present")
+    p = tmp_path / "small.dh.toml"
+    p.write_text('convention = "modified"\n[[link]]\na = 0.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\n'
+                 'mass = 1.0\ncom = [0.5, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n')
+    u = tmp_path / "small.urdf"
+    u.write_text(robot(links=("base", "a"), joints=(rev("j1", "base", "a"),)))
+    for src, name in ((p, "small_dh"), (u, "small_urdf")):
+        r = subprocess.run([sys.executable, "-m", "codegen", str(src), "--name", name, "--out",
+                            str(tmp_path / name)], cwd=REPO, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert (tmp_path / name / (name + ".c")).exists()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(BAD_URDFS["planar"][0])
+    r = subprocess.run([sys.executable, "-m", "codegen", str(bad), "--name", "bad", "--out", str(tmp_path / "b")],
+                       cwd=REPO, capture_output=True, text=True)
+    assert r.returncode != 0 and "joint 'j2': planar joints are not supported" in r.stderr
