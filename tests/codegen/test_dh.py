@@ -3,9 +3,9 @@
 References are independent of the converter (tests/codegen/urdf_dh_util.py):
 forward kinematics straight from the standard / modified DH formulas, and M
 and g from COM Jacobians of the table's masses, COMs and inertias.
-Tolerances: frames 1e-12 (absolute, arms of ~1 m); M and g 1e-9 relative to
-max|M| / max|g| (MuJoCo diagonalises full inertias with an iterative
-eigensolver; the diagonal-inertia UR5e matches to ~1e-15).
+Tolerances: frames 1e-12 (absolute, arms of ~1 m); M and g 1e-12 relative to
+max|M| / max|g| (measured worst: 4e-15, full inertias included, because the
+converter hands MuJoCo principal axes instead of `fullinertia`).
 """
 import pathlib
 import subprocess
@@ -51,9 +51,9 @@ def check_against_mujoco(table, m, rng, n_states=NQ):
         np.testing.assert_allclose(m.site_xmat("EE"), Tee[:3, :3], rtol=0, atol=1e-12)
         M = U.mass_matrix(Ts, bodies, joints, dofs_of, n)
         Mmj = m.fullM()
-        np.testing.assert_allclose(Mmj, M, rtol=0, atol=1e-9 * np.abs(M).max())
+        np.testing.assert_allclose(Mmj, M, rtol=0, atol=1e-12 * np.abs(M).max())
         g = U.gravity(Ts, bodies, joints, dofs_of, n, gvec)
-        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-9 * max(1.0, np.abs(g).max()))
+        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
 
 
 def test_ur5e_table_matches_dh_formulas_in_mujoco(tmp_path):
@@ -110,47 +110,60 @@ def test_random_dh_matches_formulas_in_mujoco(tmp_path, convention, seed):
     assert [int(x) for x in jt] == [2 if L["type"] == "prismatic" else 3 for L in table["link"]]
 
 
-def test_twojoint_as_dh_table_matches_shipped_mjcf(tmp_path):
-    """The planar twojoint arm written as a modified-DH table equals sim/models/twojoint.xml."""
-    p = tmp_path / "twojoint.dh.toml"
-    p.write_text("""convention = "modified"
-[[link]]
-name = "link1"
-joint = "joint0"
-a = 0.0
-alpha = 0.0
-d = 0.0
-theta = 0.0
-mass = 1.98
-com = [1.0, 0.0, 0.0]
-inertia = [2.56, 2.56, 2.56, 0.0, 0.0, 0.0]
-effort = 100.0
-[[link]]
-name = "link2"
-joint = "joint1"
-a = 2.0
-alpha = 0.0
-d = 0.0
-theta = 0.0
-mass = 1.32
-com = [0.6, 0.0, 0.0]
-inertia = [0.6336, 0.6336, 0.6336, 0.0, 0.0, 0.0]
-effort = 100.0
-[ee]
-pos = [1.2, 0.0, 0.0]
-""")
+def _row(name, joint, a, mass, com, inertia, effort, alpha=0.0):
+    return ('[[link]]\nname = "%s"\njoint = "%s"\na = %r\nalpha = %r\nd = 0.0\ntheta = 0.0\n'
+            'mass = %r\ncom = %r\ninertia = %r\neffort = %r\n'
+            % (name, joint, a, alpha, mass, com, inertia, effort))
+
+
+# The shipped planar arms (sim/models/*.xml) written as modified-DH tables.
+SHIPPED_AS_DH = {
+    "twojoint": 'convention = "modified"\n'
+    + _row("link1", "joint0", 0.0, 1.98, [1.0, 0.0, 0.0], [2.56, 2.56, 2.56, 0.0, 0.0, 0.0], 100.0)
+    + _row("link2", "joint1", 2.0, 1.32, [0.6, 0.0, 0.0], [0.6336, 0.6336, 0.6336, 0.0, 0.0, 0.0], 100.0)
+    + "[ee]\npos = [1.2, 0.0, 0.0]\n",
+    "threejoint": 'convention = "modified"\n'
+    + _row("link1", "joint0", 0.0, 1.98, [1.0, 0.0, 0.0], [5.0, 5.0, 10.0, 0.0, 0.0, 0.0], 100.0)
+    + _row("link2", "joint1", 2.0, 1.32, [0.6, 0.0, 0.0], [5.0, 5.0, 10.0, 0.0, 0.0, 0.0], 100.0)
+    + _row("link3", "joint2", 1.2, 0.8, [0.35, 0.0, 0.0], [5.0, 5.0, 10.0, 0.0, 0.0, 0.0], 100.0)
+    + "[ee]\npos = [0.7, 0.0, 0.0]\n",
+    # onejoint turns about world -y: DH frame 0 is the world turned +90 deg about x (z0 = -y),
+    # so link1's DH y/z axes are world z/-y (its inertia is symmetric in y, z anyway) and the
+    # EE quat turns back to the world-aligned site of the MJCF.
+    "onejoint": 'convention = "modified"\n'
+    + _row("link1", "joint0", 0.0, 1.0, [0.25, 0.0, 0.0],
+           [0.0003125, 0.020989583333333333, 0.020989583333333333, 0.0, 0.0, 0.0], 10.0)
+    + "[base]\nquat = [0.7071067811865476, 0.7071067811865476, 0.0, 0.0]\n"
+    + "[ee]\npos = [0.5, 0.0, 0.0]\nquat = [0.7071067811865476, -0.7071067811865476, 0.0, 0.0]\n",
+}
+
+
+@pytest.mark.parametrize("arm", sorted(SHIPPED_AS_DH))
+def test_shipped_arm_as_dh_table_matches_shipped_mjcf(tmp_path, arm):
+    """Each shipped planar arm, written as a DH table, is the shipped MJCF in MuJoCo:
+    EE pose, link frames (where they coincide), M, g and C dq, torque limits."""
+    p = tmp_path / ("%s.dh.toml" % arm)
+    p.write_text(SHIPPED_AS_DH[arm])
     a, _ = load_mj(tmp_path, sources.to_mjcf(p))
-    b = mj22.Model(str(REPO / "sim" / "models" / "twojoint.xml"))
+    b = mj22.Model(str(REPO / "sim" / "models" / ("%s.xml" % arm)))
+    assert a.nv == b.nv
     rng = np.random.default_rng(3)
     for _ in range(NQ):
-        q = rng.uniform(-np.pi, np.pi, 2)
-        a.forward(q)
-        b.forward(q)
-        for body in ("link1", "link2"):
-            np.testing.assert_allclose(a.xpos(body), b.xpos(body), rtol=0, atol=1e-12)
-            np.testing.assert_allclose(a.xmat(body), b.xmat(body), rtol=0, atol=1e-12)
+        q = rng.uniform(-np.pi, np.pi, a.nv)
+        dq = rng.normal(0, 2, a.nv)
+        a.forward(q, dq)
+        b.forward(q, dq)
+        if arm != "onejoint":   # onejoint's DH frames are turned against its MJCF bodies
+            for body in b.names("body")[1:]:
+                np.testing.assert_allclose(a.xpos(body), b.xpos(body), rtol=0, atol=1e-12)
+                np.testing.assert_allclose(a.xmat(body), b.xmat(body), rtol=0, atol=1e-12)
         np.testing.assert_allclose(a.site_xpos("EE"), b.site_xpos("EE"), rtol=0, atol=1e-12)
-        np.testing.assert_allclose(a.fullM(), b.fullM(), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.site_xmat("EE"), b.site_xmat("EE"), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.fullM(), b.fullM(), rtol=0, atol=1e-12 * np.abs(b.fullM()).max())
+        np.testing.assert_allclose(a.qfrc_bias(), b.qfrc_bias(), rtol=0,
+                                   atol=1e-12 * max(1.0, np.abs(b.qfrc_bias()).max()))
+    for act in b.names("actuator"):
+        np.testing.assert_array_equal(a.actuator_ctrlrange(act), b.actuator_ctrlrange(act))
 
 
 def test_standard_dh_joint_acts_about_parent_z(tmp_path):
@@ -205,6 +218,15 @@ def test_load_random_dh_equals_load_equivalent_mjcf(tmp_path, convention, seed):
     x.write_text(sources.to_mjcf(p))
     a, b = arms.load(str(p)), arms.load(str(x))
     _same_dynamics(a, b, len(table["link"]), np.random.default_rng(seed), ["EE", "link1"], n_states=5)
+
+
+def test_load_twojoint_dh_equals_load_shipped_twojoint(tmp_path):
+    arms = _arms()
+    p = tmp_path / "twojoint_dh.dh.toml"
+    p.write_text(SHIPPED_AS_DH["twojoint"])
+    a, b = arms.load(str(p)), arms.load("twojoint")
+    _same_dynamics(a, b, 2, np.random.default_rng(8), ["EE", "link1", "link2"])
+    np.testing.assert_array_equal(a.tau_max, b.tau_max)
 
 
 # ------------------------------------------------------------------ malformed tables

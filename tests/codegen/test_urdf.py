@@ -4,9 +4,9 @@ References are independent of the converter (tests/codegen/urdf_dh_util.py
 reads the URDF itself): forward kinematics T_child = T_parent . T_origin .
 Motion(axis, q) with R(rpy) = Rz(y) Ry(p) Rx(r), and M and g from COM
 Jacobians of the URDF's masses, inertial origins and tensors.
-Tolerances: frames 1e-12 (absolute, arms of ~1 m); M and g 1e-9 relative to
-max|M| / max|g| (the converter hands MuJoCo principal axes, so the measured
-error is ~1e-15).
+Tolerances: frames 1e-12 (absolute, arms of ~1 m); M and g 1e-12 relative to
+max|M| / max|g| (measured worst: 8e-15, full inertias included, because the
+converter hands MuJoCo principal axes instead of `fullinertia`).
 """
 import pathlib
 import subprocess
@@ -61,9 +61,9 @@ def check_against_mujoco(urdf_text, m, rng, gvec=(0, 0, -9.81), n_states=NQ):
             np.testing.assert_allclose(m.xaxis(chain[k]["joint"]), z, rtol=0, atol=1e-12)
             np.testing.assert_allclose(m.xanchor(chain[k]["joint"]), o, rtol=0, atol=1e-12)
         M = U.mass_matrix(Ts, bodies, joints, dofs_of, n)
-        np.testing.assert_allclose(m.fullM(), M, rtol=0, atol=1e-9 * np.abs(M).max())
+        np.testing.assert_allclose(m.fullM(), M, rtol=0, atol=1e-12 * np.abs(M).max())
         g = U.gravity(Ts, bodies, joints, dofs_of, n, gvec)
-        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-9 * max(1.0, np.abs(g).max()))
+        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
     return chain
 
 
@@ -90,9 +90,9 @@ def test_ur5e_urdf_equals_ur5e_dh_table(tmp_path):
                           ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"]):
             np.testing.assert_allclose(a.xpos(ul), b.xpos(dl), rtol=0, atol=1e-12)
         Mb = b.fullM()
-        np.testing.assert_allclose(a.fullM(), Mb, rtol=0, atol=1e-9 * np.abs(Mb).max())
+        np.testing.assert_allclose(a.fullM(), Mb, rtol=0, atol=1e-12 * np.abs(Mb).max())
         gb = b.qfrc_bias()
-        np.testing.assert_allclose(a.qfrc_bias(), gb, rtol=0, atol=1e-9 * np.abs(gb).max())
+        np.testing.assert_allclose(a.qfrc_bias(), gb, rtol=0, atol=1e-12 * np.abs(gb).max())
     t = tomllib.loads(UR5E_DH.read_text())
     for r in t["link"]:
         np.testing.assert_array_equal(a.jnt_range(r["joint"]), r["limits"])
@@ -417,3 +417,40 @@ def test_codegen_cli_accepts_urdf_and_dh(tmp_path):
     r = subprocess.run([sys.executable, "-m", "codegen", str(bad), "--name", "bad", "--out", str(tmp_path / "b")],
                        cwd=REPO, capture_output=True, text=True)
     assert r.returncode != 0 and "joint 'j2': planar joints are not supported" in r.stderr
+
+
+TWOJOINT_URDF = """<robot name="twojoint">
+  <link name="world"/>
+  <link name="link1"><inertial><origin xyz="1 0 0"/><mass value="1.98"/>
+    <inertia ixx="2.56" ixy="0" ixz="0" iyy="2.56" iyz="0" izz="2.56"/></inertial></link>
+  <link name="link2"><inertial><origin xyz="0.6 0 0"/><mass value="1.32"/>
+    <inertia ixx="0.6336" ixy="0" ixz="0" iyy="0.6336" iyz="0" izz="0.6336"/></inertial></link>
+  <link name="EE"/>
+  <joint name="joint0" type="continuous"><parent link="world"/><child link="link1"/><axis xyz="0 0 1"/>
+    <limit effort="100" velocity="10"/></joint>
+  <joint name="joint1" type="continuous"><parent link="link1"/><child link="link2"/><axis xyz="0 0 1"/>
+    <origin xyz="2 0 0"/><limit effort="100" velocity="10"/></joint>
+  <joint name="ee" type="fixed"><parent link="link2"/><child link="EE"/><origin xyz="1.2 0 0"/></joint>
+</robot>
+"""
+
+
+def test_twojoint_as_urdf_matches_shipped_mjcf(tmp_path):
+    """The shipped twojoint arm written as URDF (root link 'world', link EE) is sim/models/twojoint.xml."""
+    p = tmp_path / "twojoint.urdf"
+    p.write_text(TWOJOINT_URDF)
+    a = load_mj(tmp_path, sources.to_mjcf(p))
+    b = mj22.Model(str(REPO / "sim" / "models" / "twojoint.xml"))
+    rng = np.random.default_rng(9)
+    for _ in range(NQ):
+        q, dq = rng.uniform(-np.pi, np.pi, 2), rng.normal(0, 2, 2)
+        a.forward(q, dq)
+        b.forward(q, dq)
+        for body in ("link1", "link2"):
+            np.testing.assert_allclose(a.xpos(body), b.xpos(body), rtol=0, atol=1e-12)
+            np.testing.assert_allclose(a.xmat(body), b.xmat(body), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.site_xpos("EE"), b.site_xpos("EE"), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.fullM(), b.fullM(), rtol=0, atol=1e-12 * np.abs(b.fullM()).max())
+        np.testing.assert_allclose(a.qfrc_bias(), b.qfrc_bias(), rtol=0, atol=1e-12)
+    for act in ("joint0", "joint1"):
+        np.testing.assert_array_equal(a.actuator_ctrlrange(act), b.actuator_ctrlrange(act))
