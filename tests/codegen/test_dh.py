@@ -204,7 +204,14 @@ def test_load_dh_equals_load_equivalent_mjcf_ur5e():
     b = arms.load(str(REPO / "sim" / "models" / "ur5e.xml"))
     assert a.ndof == b.ndof == 6
     _same_dynamics(a, b, 6, np.random.default_rng(5), ["EE", "wrist_3_link", "forearm_link"])
-    np.testing.assert_array_equal(np.asarray(a.tau_max), [150, 150, 150, 28, 28, 28])
+    # the table's limits, efforts, rest and gravity reach the descriptor
+    t = tomllib.loads(UR5E.read_text())
+    np.testing.assert_array_equal(a.tau_max, [r["effort"] for r in t["link"]])
+    np.testing.assert_array_equal(a.q_min, [r["limits"][0] for r in t["link"]])
+    np.testing.assert_array_equal(a.q_max, [r["limits"][1] for r in t["link"]])
+    assert all(a.joint_limited)
+    np.testing.assert_array_equal(a.q_rest, t["rest"])
+    np.testing.assert_array_equal(a.gravity, t["gravity"])
 
 
 # generation costs seconds per arm: one small modified-DH arm with a prismatic row
