@@ -31,14 +31,27 @@ RANDOM_SEEDS = tuple(range(7))
 
 @pytest.fixture(scope="session", autouse=True)
 def _armctl_cache(tmp_path_factory):
-    """Isolate armctl.arms.load's generated-code cache for the whole session."""
-    old = os.environ.get("ARMCTL_CACHE")
+    """Isolate armctl.arms.load's generated-code cache for the whole session.
+
+    Arms that are not prebuilt by make (the random ones) are compiled into
+    that cache. gcc -O2 needs ~40 s for a random 8-joint arm's 1.2 MB of
+    straight-line C on this machine, -O0 ~3 s, so the session compiles them
+    through a `cc ... -O0` wrapper (the last -O wins). The shipped arms still
+    come from make's -O2 build when it is current. Set ARMCTL_TEST_CC_OPT
+    (e.g. -O2) to test with another level.
+    """
+    saved = {k: os.environ.get(k) for k in ("ARMCTL_CACHE", "CC")}
     os.environ["ARMCTL_CACHE"] = str(tmp_path_factory.mktemp("armctl_cache"))
+    wrap = tmp_path_factory.mktemp("cc") / "cc-test"
+    wrap.write_text('#!/bin/sh\nexec %s "$@" %s\n' % (saved["CC"] or "cc", os.environ.get("ARMCTL_TEST_CC_OPT", "-O0")))
+    wrap.chmod(0o755)
+    os.environ["CC"] = str(wrap)
     yield
-    if old is None:
-        os.environ.pop("ARMCTL_CACHE", None)
-    else:
-        os.environ["ARMCTL_CACHE"] = old
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
 
 
 @pytest.fixture(scope="session")
