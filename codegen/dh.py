@@ -189,7 +189,6 @@ def to_model(path):
     t = parse(path)
     conv = t["convention"]
     bodies = []
-    prev_origin_local = None
     for i, L in enumerate(t["links"]):
         T0 = link_transform(conv, L)
         sa, ca = math.sin(L["alpha"]), math.cos(L["alpha"])
