@@ -136,6 +136,19 @@ class Emitter:
             out.append("%sconst double %s = %s;" % (indent, s.name, self.pr(e)))
         return out
 
+    def void_unused(self, L):
+        """Add `(void)x;` after temporaries no other line of the function reads."""
+        import collections
+        import re
+        cnt = collections.Counter(re.findall(r"\b[tcsd]\d+\b", "\n".join(L)))
+        out = []
+        for line in L:
+            out.append(line)
+            mm = re.match(r"^(\s*)const double ([tcsd]\d+) = ", line)
+            if mm and cnt[mm.group(2)] == 1:
+                out.append("%s(void)%s;" % (mm.group(1), mm.group(2)))
+        return out
+
     def assign(self, arr, vals, indent):
         return ["%s%s[%d] = %s;" % (indent, arr, k, self.pr(v)) for k, v in enumerate(vals)]
 
@@ -181,6 +194,67 @@ class Emitter:
         c.append("    }")
         c.append("}")
         c.append("")
+        jt = ", ".join("0" if j.kind == "hinge" else "1" for j in m.arm.joints)
+        c.append("static const int %s_jtype_[%d] = {%s}; /* 0 hinge, 1 slide */" % (N, n, jt))
+        c.append("")
+        c.append("/* J (6 x n) of world point p moved by joints 0..nj-1 with world axes Z and anchors A (3 x n):")
+        c.append(" * hinge column (z x (p - a); z), slide column (z; 0), later columns 0. */")
+        c.append("static void %s_jac_(const double *Z, const double *A, const double p[3], int nj, double *J)" % N)
+        c.append("{")
+        c.append("    int j;")
+        c.append("    for (j = 0; j < %d; ++j)" % (6 * n))
+        c.append("        J[j] = 0.0;")
+        c.append("    for (j = 0; j < nj; ++j) {")
+        c.append("        const double *z = Z + 3 * j, *a = A + 3 * j;")
+        c.append("        if (%s_jtype_[j] == 0) {" % N)
+        c.append("            const double d0 = p[0] - a[0], d1 = p[1] - a[1], d2 = p[2] - a[2];")
+        c.append("            J[j] = z[1] * d2 - z[2] * d1;")
+        c.append("            J[%d + j] = z[2] * d0 - z[0] * d2;" % n)
+        c.append("            J[%d + j] = z[0] * d1 - z[1] * d0;" % (2 * n))
+        c.append("            J[%d + j] = z[0];" % (3 * n))
+        c.append("            J[%d + j] = z[1];" % (4 * n))
+        c.append("            J[%d + j] = z[2];" % (5 * n))
+        c.append("        } else {")
+        c.append("            J[j] = z[0];")
+        c.append("            J[%d + j] = z[1];" % n)
+        c.append("            J[%d + j] = z[2];" % (2 * n))
+        c.append("        }")
+        c.append("    }")
+        c.append("}")
+        c.append("")
+        c.append("/* d/dt of %s_jac_ along dq: W (6 x n) is the twist (w; v at the world origin) of the" % N)
+        c.append(" * body carrying joint j just before j acts, pd the velocity of p. */")
+        c.append("static void %s_djac_(const double *Z, const double *A, const double *W, const double p[3]," % N)
+        c.append("    const double pd[3], int nj, double *dJ)")
+        c.append("{")
+        c.append("    int j;")
+        c.append("    for (j = 0; j < %d; ++j)" % (6 * n))
+        c.append("        dJ[j] = 0.0;")
+        c.append("    for (j = 0; j < nj; ++j) {")
+        c.append("        const double *z = Z + 3 * j, *a = A + 3 * j, *w = W + 6 * j, *v = W + 6 * j + 3;")
+        c.append("        const double zd0 = w[1] * z[2] - w[2] * z[1];")
+        c.append("        const double zd1 = w[2] * z[0] - w[0] * z[2];")
+        c.append("        const double zd2 = w[0] * z[1] - w[1] * z[0];")
+        c.append("        if (%s_jtype_[j] == 0) {" % N)
+        c.append("            const double d0 = p[0] - a[0], d1 = p[1] - a[1], d2 = p[2] - a[2];")
+        c.append("            /* velocity of p relative to the anchor point moving with the body before j */")
+        c.append("            const double e0 = pd[0] - (v[0] + w[1] * a[2] - w[2] * a[1]);")
+        c.append("            const double e1 = pd[1] - (v[1] + w[2] * a[0] - w[0] * a[2]);")
+        c.append("            const double e2 = pd[2] - (v[2] + w[0] * a[1] - w[1] * a[0]);")
+        c.append("            dJ[j] = zd1 * d2 - zd2 * d1 + z[1] * e2 - z[2] * e1;")
+        c.append("            dJ[%d + j] = zd2 * d0 - zd0 * d2 + z[2] * e0 - z[0] * e2;" % n)
+        c.append("            dJ[%d + j] = zd0 * d1 - zd1 * d0 + z[0] * e1 - z[1] * e0;" % (2 * n))
+        c.append("            dJ[%d + j] = zd0;" % (3 * n))
+        c.append("            dJ[%d + j] = zd1;" % (4 * n))
+        c.append("            dJ[%d + j] = zd2;" % (5 * n))
+        c.append("        } else {")
+        c.append("            dJ[j] = zd0;")
+        c.append("            dJ[%d + j] = zd1;" % n)
+        c.append("            dJ[%d + j] = zd2;" % (2 * n))
+        c.append("        }")
+        c.append("    }")
+        c.append("}")
+        c.append("")
         c.append("/* dJ_v[:,j] += dJ_w[:,j] x r + J_w[:,j] x (w x r), w = J_w dq (the frame's angular velocity). */")
         c.append("static void %s_dshift_(double *dJ, const double *Jw, const double *dq, const double r[3])" % N)
         c.append("{")
@@ -217,53 +291,106 @@ class Emitter:
                 sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (N, label, time.time() - t0))
             return out
 
-        # T
+        def chain(head, base_of, frame_block, arrays=0):
+            """Progressive straight-line code: the chain's shared temporaries body by
+            body, each frame's own outputs in an `if (frame == k)` block right after
+            its body, so a frame computes only the prefix of the chain it needs."""
+            L = list(head) + ["    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
+            if arrays:
+                L.append("    double Z[%d] = {0.0}, A[%d] = {0.0}%s;" % (3 * n, 3 * n, (", W[%d] = {0.0}" % (6 * n)) if arrays == 2 else ""))
+            defined = set()
+            for bi in range(len(m.arm.bodies)):
+                idx = m.p.needed(base_of(bi), defined)
+                L += self.defs(idx, "    ")
+                defined |= set(idx)
+                if arrays:
+                    for j in range(n):
+                        if m.jbody[j] == bi:
+                            L += ["    Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+                            L += ["    A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
+                            if arrays == 2:
+                                tw = list(m.Vj[j][0]) + list(m.Vj[j][1])
+                                L += ["    W[%d] = %s;" % (6 * j + r, self.pr(tw[r])) for r in range(6)]
+                for fi in range(nf):
+                    if m.frames[fi][2] != bi:
+                        continue
+                    L.append("    if (frame == %d) { /* %s */" % (fi, m.frames[fi][0]))
+                    L += frame_block(fi, defined)
+                    L += ["        return 0;", "    }"]
+            L += ["    return -1;", "}", ""]
+            return self.void_unused(L)
+
+        def base_fk(bi):
+            R, pb = m.bR[bi], m.bp[bi]
+            return [x for row in R for x in row] + list(pb)
+
+        def base_J(bi):
+            out = base_fk(bi)
+            for j in range(m.n):
+                if m.jbody[j] == bi:
+                    out += list(m.jz[j]) + list(m.ja[j])
+            return out
+
+        def base_dJ(bi):
+            out = base_J(bi)
+            for j in range(m.n):
+                if m.jbody[j] == bi:
+                    out += list(m.Vj[j][0]) + list(m.Vj[j][1])
+            return out + list(m.Vb[bi][0]) + list(m.Vb[bi][1])
+
+        def blk_T(fi, defined):
+            outs = self.frame_T(fi)
+            _, d = self.block(outs, "        ", defined)
+            return d + self.assign("T", outs, "        ")
+
+        def nj_of(fi):
+            bi = m.frames[fi][2]
+            return sum(1 for j in range(n) if m.jbody[j] <= bi)
+
+        def blk_J(fi, defined):
+            if fi == m.ee_frame:
+                outs = self.flatten(m.jacobian(fi))
+                idx, d = self.block(outs, "        ", defined)
+                L = d + self.assign("J", outs, "        ")
+            else:
+                pt = list(m.frames[fi][4])
+                idx, d = self.block(pt, "        ", defined)
+                L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
+                         "        %s_jac_(Z, A, p, %d, J);" % (N, nj_of(fi))]
+            L += ["        if (offset) {"]
+            _, d2 = self.block(self.frame_R(fi), "            ", defined | set(idx))
+            return L + d2 + rvec(fi, "            ") + ["            %s_shift_(J, r);" % N, "        }"]
+
+        def blk_dJ(fi, defined):
+            pt = list(m.frames[fi][4])
+            jf = m.frame_joint[fi]
+            tw = m.Vb[m.frames[fi][2]] if jf is None else m.Vj[jf]
+            pd = m.V.add(tw[1], m.V.cross(tw[0], pt))
+            idx, d = self.block(pt + pd, "        ", defined)
+            L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
+                     "        const double pd[3] = {%s};" % ", ".join(self.pr(x) for x in pd),
+                     "        %s_djac_(Z, A, W, p, pd, %d, dJ);" % (N, nj_of(fi))]
+            L += ["        if (offset) {"]
+            jw = self.flatten(m.jacobian(fi)[3:])
+            _, d2 = self.block(self.frame_R(fi) + jw, "            ", defined | set(idx))
+            L += d2 + ["            double jw[%d];" % (3 * n)] + self.assign("jw", jw, "            ")
+            return L + rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
+
         def gen_T():
-            L = ["/* world <- frame transform, 4 x 4 row-major. 0, or -1 for a bad frame. */",
-                 "int %s_T(const double *q, int frame, double *T /* 4 x 4 */)" % N, "{", "    (void)q;",
-                 "    switch (frame) {"]
-            for fi in range(nf):
-                outs = self.frame_T(fi)
-                _, d = self.block(outs, "        ")
-                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
-                L += d + self.assign("T", outs, "        ") + ["        return 0;", "    }"]
-            L += ["    default:", "        return -1;", "    }", "}", ""]
-            return L
+            return chain(["/* world <- frame transform, 4 x 4 row-major. 0, or -1 for a bad frame. */",
+                          "int %s_T(const double *q, int frame, double *T /* 4 x 4 */)" % N, "{", "    (void)q;"],
+                         base_fk, blk_T)
 
         def gen_J():
-            L = ["/* Geometric Jacobian of a point at `offset` (frame coords, NULL = origin), 6 x %d. */" % n,
-                 "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */)" % (N, n),
-                 "{", "    (void)q;", "    switch (frame) {"]
-            for fi in range(nf):
-                outs = self.flatten(m.jacobian(fi))
-                idx, d = self.block(outs, "        ")
-                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
-                L += d + self.assign("J", outs, "        ")
-                L.append("        if (offset) {")
-                _, d2 = self.block(self.frame_R(fi), "            ", idx)
-                L += d2 + rvec(fi, "            ") + ["            %s_shift_(J, r);" % N, "        }"]
-                L += ["        return 0;", "    }"]
-            L += ["    default:", "        return -1;", "    }", "}", ""]
-            return L
+            return chain(["/* Geometric Jacobian of a point at `offset` (frame coords, NULL = origin), 6 x %d. */" % n,
+                          "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */)"
+                          % (N, n), "{", "    (void)q;"], base_J, blk_J, 1)
 
         def gen_dJ():
-            L = ["/* Time derivative of J along dq, 6 x %d (same point and layout as J). */" % n,
-                 "int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
-                 "double *dJ /* 6 x %d */)" % (N, n),
-                 "{", "    (void)q;", "    (void)dq;", "    switch (frame) {"]
-            for fi in range(nf):
-                outs = self.flatten(m.jacobian_dot(fi))
-                idx, d = self.block(outs, "        ")
-                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
-                L += d + self.assign("dJ", outs, "        ")
-                L.append("        if (offset) {")
-                jw = self.flatten(m.jacobian(fi)[3:])
-                _, d2 = self.block(self.frame_R(fi) + jw, "            ", idx)
-                L += d2 + ["            double jw[%d];" % (3 * n)] + self.assign("jw", jw, "            ")
-                L += rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
-                L += ["        return 0;", "    }"]
-            L += ["    default:", "        return -1;", "    }", "}", ""]
-            return L
+            return chain(["/* Time derivative of J along dq, 6 x %d (same point and layout as J). */" % n,
+                          "int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
+                          "double *dJ /* 6 x %d */)" % (N, n), "{", "    (void)q;", "    (void)dq;"],
+                         base_dJ, blk_dJ, 2)
 
         def simple(fname, sig, arr, outs, doc, params):
             L = ["/* %s */" % doc, "void %s_%s(%s)" % (N, fname, sig), "{"]
@@ -303,20 +430,33 @@ class Emitter:
             L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
             _, d2 = self.block(m.Cdq, "        ", idx)
             L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
-            L += ["    switch (frame) {"]
+            L += ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
+            za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
+            idxz, dz = self.block(za, "        ", idx)
+            L += dz
+            idx = sorted(set(idx) | set(idxz))
+            for j in range(n):
+                L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+                L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
             for fi in range(nf):
                 To = self.frame_T(fi)
-                Jo = self.flatten(m.jacobian(fi))
-                idx2, d3 = self.block(To + Jo, "        ", idx)
-                L.append("    case %d: { /* %s */" % (fi, m.frames[fi][0]))
+                ee = fi == m.ee_frame
+                Jo = self.flatten(m.jacobian(fi)) if ee else []
+                idx2, d3 = self.block(To + Jo, "            ", idx)
+                L.append("        if (frame == %d) { /* %s */" % (fi, m.frames[fi][0]))
                 L += d3
-                L += ["        if (T) {"] + self.assign("T", To, "            ") + ["        }"]
-                L += ["        if (J) {"] + self.assign("J", Jo, "            ")
-                L += ["            if (offset) {"] + rvec(fi, "                ")
-                L += ["                %s_shift_(J, r);" % N, "            }", "        }"]
-                L += ["        break;", "    }"]
-            L += ["    default:", "        break;", "    }", "    return 0;", "}", ""]
-            return L
+                L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
+                L += ["            if (J) {"]
+                if ee:
+                    L += self.assign("J", Jo, "                ")
+                else:
+                    L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
+                          "                %s_jac_(Z, A, p, %d, J);" % (N, nj_of(fi))]
+                L += ["                if (offset) {"] + rvec(fi, "                    ")
+                L += ["                    %s_shift_(J, r);" % N, "                }", "            }"]
+                L += ["        }"]
+            L += ["    }", "    return 0;", "}", ""]
+            return self.void_unused(L)
 
         c += timed("osc_terms", gen_osc)
         c += self.descriptor()

@@ -155,6 +155,7 @@ class Model:
         self.bR, self.bp = [], []          # per body: world rotation, position
         self.jz, self.ja, self.jbody = [], [], []   # per joint: world axis, anchor, chain body index
         self.frames = []                   # (name, kind, body index, R, p, mj object name)
+        self.frame_joint = []              # per frame: joint index for anchor frames, else None
         k = 0
         for bi, b in enumerate(arm.bodies):
             pw = V.add(pw, V.mv(R, nvec(b.pos)))
@@ -184,16 +185,20 @@ class Model:
         for bi, b in enumerate(arm.bodies):
             R, pb = self.bR[bi], self.bp[bi]
             self.frames.append((b.name, 0, bi, R, pb, b.name))
+            self.frame_joint.append(None)
             if b.inertial is not None:
                 ci = b.inertial
                 self.frames.append((b.name + ":com", 1, bi, V.mm(R, nmat(quat2mat(ci.quat))),
                                     V.add(pb, V.mv(R, nvec(ci.pos))), b.name))
+                self.frame_joint.append(None)
             for j in b.joints:
                 self.frames.append((j.name + ":anchor", 2, bi, R, self.ja[k], j.name))
+                self.frame_joint.append(k)
                 k += 1
             for s in b.sites:
                 self.frames.append((s.name, 3, bi, V.mm(R, nmat(quat2mat(s.quat))),
                                     V.add(pb, V.mv(R, nvec(s.pos))), s.name))
+                self.frame_joint.append(None)
         names = [f[0] for f in self.frames]
         if len(set(names)) != len(names):
             dup = sorted({x for x in names if names.count(x) > 1})
@@ -396,11 +401,14 @@ class Model:
         return Jv + Jw
 
     def jacobian_dot(self, fi):
-        """dJ of the frame origin (a point fixed in body bi) along dq."""
+        """d/dt of jacobian(fi) along dq. J is that of the body-fixed point at the frame
+        origin (as mj_jac); the origin itself moves with its body, except a joint
+        anchor, which MuJoCo computes before its own (and later) joints act."""
         V = self.V
         name, kind, bi, R, pt, _ = self.frames[fi]
         n = self.n
-        vb = self.Vb[bi]
+        jf = self.frame_joint[fi]
+        vb = self.Vb[bi] if jf is None else self.Vj[jf]
         ptdot = V.add(vb[1], V.cross(vb[0], pt))      # velocity of the point
         dJv = [[ZERO] * n for _ in range(3)]
         dJw = [[ZERO] * n for _ in range(3)]

@@ -163,7 +163,7 @@ class _Reader:
         if len(self.eulerseq) != 3 or any(c not in "xyzXYZ" for c in self.eulerseq):
             raise ModelError(f"{self.source}: <compiler eulerseq=\"{self.eulerseq}\"> is invalid")
         self.inertiafromgeom = comp.get("inertiafromgeom", "auto")
-        self.autolimits = comp.get("autolimits", "true") == "true"
+        self.autolimits = comp.get("autolimits", "false") == "true"   # MuJoCo 2.2.2 default
         if comp.get("coordinate", "local") != "local":
             raise ModelError(f"{self.source}: <compiler coordinate=\"{comp['coordinate']}\"> is not supported "
                              "(only local coordinates)")
@@ -412,9 +412,15 @@ def parse(text, source, ee="EE", name=None):
             ev, eq = eig3(full)
             if ev[2] <= 0:
                 r.fail(iel, "fullinertia is not positive definite")
-            Rq = quat2mat(q)
-            tensor = matmul(matmul(Rq, full), transpose(Rq))
-            return Inertial(mass, pos, qnorm(qmul(q, eq)), tuple(ev)), tensor
+            # Dynamics use the tensor MuJoCo itself integrates: its principal
+            # moments in its principal frame. mju_eig3 stops once a Jacobi rotation
+            # is below ~1.4e-6 rad, so this differs from `full` by up to ~1e-7
+            # relative; matching the simulator is what keeps sim and control equal.
+            iq = qnorm(qmul(q, eq))
+            Rq = quat2mat(iq)
+            D = [[ev[0], 0, 0], [0, ev[1], 0], [0, 0, ev[2]]]
+            tensor = matmul(matmul(Rq, D), transpose(Rq))
+            return Inertial(mass, pos, iq, tuple(ev)), tensor
         if "diaginertia" not in a:
             r.fail(iel, "needs diaginertia or fullinertia")
         dg = r.floats(iel, "diaginertia", 3, a)
@@ -478,6 +484,9 @@ def parse(text, source, ee="EE", name=None):
             if jt == "hinge":
                 ref = r.angle(ref)
                 rng = (r.angle(rng[0]), r.angle(rng[1]))
+            if "range" in ja and ja.get("limited", "auto") == "auto" and not r.autolimits:
+                r.fail(jel, "has range but not limited (MuJoCo 2.2 rejects this too); set limited "
+                       "or <compiler autolimits=\"true\">")
             limited = _is_true(ja.get("limited"), "range" in ja, r.autolimits)
             if limited and rng[0] >= rng[1]:
                 r.fail(jel, "limited joint needs range lo < hi")
