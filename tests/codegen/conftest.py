@@ -121,6 +121,83 @@ def expected_frames(mjm, chain_bodies, chain_joints):
     return out
 
 
+# Which MuJoCo arrays hold a frame of each kind: (position, rotation, id kind).
+_REF_FIELDS = {"body": ("xpos", "xmat", "body"), "com": ("xipos", "ximat", "body"),
+               "joint": ("xanchor", "xmat", "joint"), "site": ("site_xpos", "site_xmat", "site")}
+
+
+def frame_index(mjm, kind, name):
+    """(position field, row, rotation field, row, body id) locating a frame in MuJoCo's data."""
+    pf, rf, idkind = _REF_FIELDS[kind]
+    i = mjm.id(idkind, name)
+    if kind == "joint":
+        b = int(mjm.field("jnt_bodyid")[i, 0])
+        return pf, i, rf, b, b
+    if kind == "site":
+        b = int(mjm.field("site_bodyid")[i, 0])
+        return pf, i, rf, i, b
+    return pf, i, rf, i, i
+
+
+def arm_frames(case):
+    """[(frame name, kind, MuJoCo name)] for every frame the arm exposes."""
+    arm = case.arm
+    kinds = getattr(arm, "frame_kinds", None)
+    out = []
+    for i, f in enumerate(arm.frames):
+        kind, mjname = frame_target(f, None if kinds is None else kinds[i])
+        out.append((f, kind, mjname))
+    return out
+
+
+class Worst:
+    """Collects (ours, MuJoCo) pairs per quantity; check() finds the worst relative error."""
+
+    def __init__(self, label=""):
+        self.label = label
+        self.pairs = {}
+
+    def add(self, key, ours, ref, tol, where):
+        self.pairs.setdefault(key, (tol, [], [], []))
+        _, o, r, w = self.pairs[key]
+        o.append(ours)
+        r.append(ref)
+        w.append(where)
+
+    def check(self, states=None):
+        """Fail listing every quantity over tolerance; `where` = (state index, offset or None)."""
+        def fmt(w):
+            k, extra = w
+            if states is None:
+                return "state %d" % k
+            return "state %d (q; dq) %s offset %s" % (k, "; ".join(
+                np.array2string(a, precision=17, separator=",") for a in states[k]), extra)
+        bad = []
+        summary = []
+        for key, (tol, o, r, w) in sorted(self.pairs.items()):
+            ours = np.array(o, dtype=float)
+            ref = np.array(r, dtype=float)
+            assert ours.shape == ref.shape, "%s: shape %s, MuJoCo %s" % (key, ours.shape[1:], ref.shape[1:])
+            axes = tuple(range(1, ref.ndim))
+            sc = np.maximum(1.0, np.max(np.abs(ref), axis=axes)) if axes else np.maximum(1.0, np.abs(ref))
+            err = (np.max(np.abs(ours - ref), axis=axes) if axes else np.abs(ours - ref)) / sc
+            err = np.where(np.isfinite(err), err, np.inf)
+            i = int(np.argmax(err))
+            summary.append((key, float(err[i]), tol, len(o)))
+            if not err[i] <= tol:
+                bad.append("%s: rel err %.3g > %.1g at %s" % (key, err[i], tol, fmt(w[i])))
+        if os.environ.get("ARMCTL_VERIFY_REPORT"):
+            # worst relative error per quantity group (frame names collapsed), shown with pytest -s
+            groups = {}
+            for key, e, tol, cnt in summary:
+                g = key.split("[")[0] + ("[x]" if ",x]" in key else "")
+                old = groups.get(g, (0.0, tol, 0))
+                groups[g] = (max(old[0], e), tol, old[2] + cnt)
+            for g, (e, tol, cnt) in sorted(groups.items()):
+                print("verify: %s %s max_rel_err=%.2e tol=%.0e n=%d" % (self.label, g, e, tol, cnt))
+        assert not bad, "\n".join(bad)
+
+
 class Case:
     """One arm: armctl's generated model next to MuJoCo 2.2's for the same file."""
 

@@ -23,78 +23,14 @@ import zlib
 import numpy as np
 import pytest
 
-from conftest import RANDOM_SEEDS, SHIPPED, expected_frames, frame_target, scale
+from conftest import RANDOM_SEEDS, SHIPPED, Worst, arm_frames as _arm_frames, expected_frames, \
+    frame_index as _frame_index
 
 N_STATES = 1000
 TOL = 1e-9
 TOL_FULL = 1e-8
 
 ARMS = list(SHIPPED) + ["rand%d" % s for s in RANDOM_SEEDS]
-
-
-class Worst:
-    """Collects (ours, MuJoCo) pairs per quantity; check() finds the worst relative error."""
-
-    def __init__(self):
-        self.pairs = {}
-
-    def add(self, key, ours, ref, tol, where):
-        self.pairs.setdefault(key, (tol, [], [], []))
-        _, o, r, w = self.pairs[key]
-        o.append(ours)
-        r.append(ref)
-        w.append(where)
-
-    def check(self, states=None):
-        """Fail listing every quantity over tolerance; `where` = (state index, offset or None)."""
-        def fmt(w):
-            k, extra = w
-            if states is None:
-                return "state %d" % k
-            return "state %d (q; dq) %s offset %s" % (k, "; ".join(
-                np.array2string(a, precision=17, separator=",") for a in states[k]), extra)
-        bad = []
-        for key, (tol, o, r, w) in sorted(self.pairs.items()):
-            ours = np.array(o, dtype=float)
-            ref = np.array(r, dtype=float)
-            assert ours.shape == ref.shape, "%s: shape %s, MuJoCo %s" % (key, ours.shape[1:], ref.shape[1:])
-            axes = tuple(range(1, ref.ndim))
-            sc = np.maximum(1.0, np.max(np.abs(ref), axis=axes)) if axes else np.maximum(1.0, np.abs(ref))
-            err = (np.max(np.abs(ours - ref), axis=axes) if axes else np.abs(ours - ref)) / sc
-            err = np.where(np.isfinite(err), err, np.inf)
-            i = int(np.argmax(err))
-            if not err[i] <= tol:
-                bad.append("%s: rel err %.3g > %.1g at %s" % (key, err[i], tol, fmt(w[i])))
-        assert not bad, "\n".join(bad)
-
-
-# Which MuJoCo arrays hold a frame of each kind: (position, rotation, id kind).
-_REF_FIELDS = {"body": ("xpos", "xmat", "body"), "com": ("xipos", "ximat", "body"),
-               "joint": ("xanchor", "xmat", "joint"), "site": ("site_xpos", "site_xmat", "site")}
-
-
-def _frame_index(mjm, kind, name):
-    """(position field, row, rotation field, row, body id) locating a frame in MuJoCo's data."""
-    pf, rf, idkind = _REF_FIELDS[kind]
-    i = mjm.id(idkind, name)
-    if kind == "joint":
-        b = int(mjm.field("jnt_bodyid")[i, 0])
-        return pf, i, rf, b, b
-    if kind == "site":
-        b = int(mjm.field("site_bodyid")[i, 0])
-        return pf, i, rf, i, b
-    return pf, i, rf, i, i
-
-
-def _arm_frames(case):
-    """[(frame name, kind, MuJoCo name)] for every frame the arm exposes."""
-    arm = case.arm
-    kinds = getattr(arm, "frame_kinds", None)
-    out = []
-    for i, f in enumerate(arm.frames):
-        kind, mjname = frame_target(f, None if kinds is None else kinds[i])
-        out.append((f, kind, mjname))
-    return out
 
 
 @pytest.mark.parametrize("arm_id", ARMS)
@@ -121,7 +57,7 @@ def test_vs_mujoco(case_for, arm_id):
     dofs = case.dofs
     index = [(fname, kind) + _frame_index(mjm, kind, mjname) for fname, kind, mjname in frames]
     rng = np.random.default_rng(zlib.crc32(arm_id.encode()))
-    worst = Worst()
+    worst = Worst(arm_id)
     states = []
     for k in range(N_STATES):
         q, dq = case.sample(rng)
