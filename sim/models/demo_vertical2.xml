@@ -7,9 +7,9 @@
        shoulder anchor  (0, 0, 0.9)
        link1  length 0.40, COM 0.20 along it, mass 1.5 kg
        link2  length 0.35, COM 0.175 along it, mass 1.0 kg
-     Masses and COMs are explicit <inertial> elements so the hand-written
-     g(q) in sim/demo/demo_arm.c uses exactly these numbers (and the check
-     sim/demo/demo_gcheck.c compares it with qfrc_bias). The arm never reaches
+     Masses and COMs are explicit <inertial> elements: codegen generates the
+     controller's dynamics (demo_vertical2_model) from this file, and
+     sim/demo/demo_gcheck.c compares its g(q) with qfrc_bias. The arm never reaches
      the floor (lowest EE z = 0.9 - 0.75 = 0.15 m).
 
      Collision: only the floor takes contacts (conaffinity 1); link geoms have
