@@ -19,6 +19,11 @@ missing=""
 for p in $want; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
+# python3-venv only where this python3 cannot make a venv (Debian's own python3).
+py=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ] && ! $py -c "import ensurepip, venv" >/dev/null 2>&1; then
+    missing="$missing python3-venv"
+fi
 if [ -n "$missing" ]; then
     if [ "$(id -u)" -eq 0 ]; then SUDO=""
     elif command -v sudo >/dev/null 2>&1; then SUDO="sudo"
@@ -33,7 +38,6 @@ if [ -n "$missing" ]; then
 fi
 
 # 2. The project venv, pinned packages, armctl editable.
-py=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
     echo "deps: creating .venv with $($py --version)"
     $py -m venv .venv
