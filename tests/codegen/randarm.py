@@ -12,8 +12,9 @@ of 2..8 joints that exercises every MJCF construct codegen claims to support:
   principal moments come from a positive second-moment distribution);
 - joints with random (unnormalised) axes, anchors `pos`, `ref`, some slide
   joints, set directly or through `<default>` classes and `childclass`;
-- welded bodies inside the chain, a side branch with its own hinge (and a
-  rigid grandchild) that codegen must lump at its reference pose, a rigid
+- welded bodies inside the chain, a chain body with two joints (every other
+  arm), a side branch with its own hinge and a grandchild (with a ball
+  joint in some arms) that codegen must lump at its reference pose, a rigid
   side body without joints;
 - sites on intermediate bodies in every orientation form, and the `EE` site
   with an offset and orientation;
@@ -181,6 +182,12 @@ class _Arm:
         welded_after = rng.randrange(n)           # a joint-less chain body after this joint
         branch_at = rng.randrange(max(1, n - 1))  # side branch hangs off this chain body
         childclass_at = rng.randrange(n)          # chain body carrying childclass="hB"
+        # every other arm: one chain body carries two joints (j_k and j_k+1), as MuJoCo allows
+        double_at = rng.randrange(n - 1) if (self.seed % 2 == 0 and n >= 3) else -1
+        if double_at >= 0:
+            childclass_at = double_at if childclass_at == double_at + 1 else childclass_at
+            branch_at = double_at if branch_at == double_at + 1 else branch_at
+            welded_after = double_at if welded_after == double_at + 1 else welded_after
 
         out = []
         out.append('<mujoco model="randarm%d">\n' % self.seed)
@@ -217,6 +224,8 @@ class _Arm:
         depth += 1
         in_cc = False
         for i in range(n):
+            if double_at >= 0 and i == double_at + 1:
+                continue  # its joint is the second one of body link<i-1>
             ind = "  " * depth
             cc = ""
             if i == childclass_at:
@@ -227,6 +236,9 @@ class _Arm:
                 ind, i, _fmt(_vec(rng, 0.4)), self.orient_attr(self.next_form()), cc))
             out.append(self.inertial(ind + "  "))
             out.append(self.joint("j%d" % i, ind + "  ", slide[i], in_cc))
+            if i == double_at:
+                out.append(self.joint("j%d" % (i + 1), ind + "  ", slide[i + 1], in_cc))
+                self.features.add("multi_joint_body")
             out.append(self.geom(ind + "  "))
             out.append(self.site("site%d" % i, ind + "  ", self.next_form()))
             if i == branch_at:
@@ -239,6 +251,10 @@ class _Arm:
                 out.append(self.geom(bi + "  "))
                 out.append('%s  <body name="side%d_tip" pos="%s"%s>\n' % (bi, i, _fmt(_vec(rng, 0.1)), self.orient_attr(self.next_form())))
                 out.append(self.inertial(bi + "    "))
+                if self.seed % 3 == 1:
+                    # a ball joint off the chain is lumped like any other side joint (qpos0 = identity)
+                    out.append('%s    <joint name="sideball%d" type="ball" pos="%s"/>\n' % (bi, i, _fmt(_vec(rng, 0.05))))
+                    self.features.add("side_ball_joint")
                 out.append("%s  </body>\n" % bi)
                 out.append("%s</body>\n" % bi)
                 # rigid side body, no joint

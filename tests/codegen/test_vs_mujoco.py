@@ -114,11 +114,14 @@ def test_orientation_accessors(case_for, arm_id):
 
 @pytest.mark.parametrize("arm_id", ARMS)
 def test_descriptor_matches_model(case_for, arm_id):
-    """Gravity, joint limits and types in the descriptor are MuJoCo's (ranges in rad/m)."""
+    """Gravity, joint types, limits (rad/m), armature and damping in the descriptor are MuJoCo's."""
     case = case_for(arm_id)
     arm, mjm = case.arm, case.mj
     if hasattr(arm, "gravity"):
         np.testing.assert_allclose(arm.gravity, mjm.field("opt_gravity").ravel(), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(arm.armature, mjm.field("dof_armature").ravel()[case.dofs])
+    np.testing.assert_array_equal(arm.damping, mjm.field("dof_damping").ravel()[case.dofs])
+    assert [t == "slide" for t in arm.joint_types] == list(case.jtype == 2)
     rng_ = mjm.field("jnt_range")
     lim = mjm.field("jnt_limited").ravel()
     for i, j in enumerate(case.chain_joints):
@@ -138,7 +141,8 @@ def test_random_arms_cover_every_form():
     need |= {"site_orient:" + f for f in randarm.ORIENT_FORMS}
     need |= {"angle:radian", "angle:degree", "angle:default", "inertia:diag", "inertia:full",
              "joint:slide", "joint:hinge", "joint:ref", "joint:class", "joint:class_slide",
-             "joint:childclass", "childclass", "side_branch", "welded_body", "gravity:custom"}
+             "joint:childclass", "childclass", "side_branch", "welded_body", "gravity:custom",
+             "multi_joint_body", "side_ball_joint"}
     assert not need - feats, need - feats
     assert len({s for s in feats if s.startswith("eulerseq:")}) >= 6
     ndofs = {randarm._Arm(s).ndof for s in RANDOM_SEEDS}
