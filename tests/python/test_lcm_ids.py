@@ -1,6 +1,6 @@
 """Euler axis code ids in the LCM messages: the table documented in
 lcmtypes/target_t.lcm, armctl.msgs.EULER_AXES and the id formula agree, and
-(once the core's rot module is built) armctl_rot_axes_from_string gives the
+the core's armctl_rot_axes_from_string and armctl_rot_axes_name give the
 same ids, so a number on the wire means one convention everywhere."""
 import ctypes
 import itertools
@@ -48,12 +48,14 @@ def test_ids_follow_gohlke_tuple_formula():
 
 
 def test_core_rot_uses_same_ids():
-    try:
-        lib = _lib.lib()
-        fn = lib.armctl_rot_axes_from_string
-    except (OSError, AttributeError):
-        pytest.skip("armctl_rot_axes_from_string not in libarmctl.so yet")
+    lib = _lib.lib()  # the rot module is part of libarmctl.so: a missing symbol fails
+    fn = lib.armctl_rot_axes_from_string
     fn.argtypes = [ctypes.c_char_p]
     fn.restype = ctypes.c_int
+    name = lib.armctl_rot_axes_name
+    name.argtypes = [ctypes.c_int]
+    name.restype = ctypes.c_char_p
     for i, code in enumerate(msgs.EULER_AXES):
         assert fn(code.encode()) == i, code
+        assert name(i).decode() == code, (i, code)
+    assert fn(b"rxxz") < 0 and fn(b"") < 0
