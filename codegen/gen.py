@@ -35,6 +35,14 @@ def num(v):
     return se.RealDouble(v)
 
 
+def snapf(x):
+    """Round values within 1e-15 of 0 or +-1 to exactly that (constant frames)."""
+    for v in (0.0, 1.0, -1.0):
+        if abs(x - v) < 1e-15:
+            return v
+    return x
+
+
 def iszero(e):
     return e.is_Number and float(e) == 0.0
 
@@ -252,9 +260,157 @@ class Model:
         self._mass_matrix()
         self._gravity()
         self._rnea()
+        # M, g, Cdq are emitted from the cheaper link-frame versions (constant,
+        # sparse inertias and axes); the world-frame ones above stay for C and dJ.
+        self.M_world, self.g_world, self.Cdq_world = self.M, self.g, self.Cdq
+        self._local_dynamics()
         self.with_derivs = with_derivs
         if with_derivs:
             self._coriolis_matrix()
+
+    def _local_dynamics(self):
+        """M, g, Cdq in link frames: one link per joint, frame right after that joint
+        (origin at its anchor, axis constant: S = (axis, 0) hinge, (0, axis) slide).
+        Between links only constant rotations/offsets and the joint's own motion
+        appear, and every inertia is a numeric constant, so much folds away."""
+        import numpy as np
+        from .mjcf import quat2mat
+        V, p, arm, n = self.V, self.p, self.arm, self.n
+        # numeric FK at the reference pose: link frames Q, o and body frames Rb, pb
+        R = np.eye(3)
+        pw = np.zeros(3)
+        Q, o, Rb, pb = [], [], [], []
+        for b in arm.bodies:
+            pw = pw + R @ np.array(b.pos)
+            R = R @ np.array(quat2mat(b.quat))
+            for j in b.joints:
+                Q.append(R.copy())
+                o.append(R @ np.array(j.pos) + pw)
+            Rb.append(R.copy())
+            pb.append(pw.copy())
+
+        def cst(M):
+            return [[num(snapf(x)) for x in row] for row in np.asarray(M).tolist()]
+
+        P, r = [], []
+        for k, jt in enumerate(arm.joints):
+            Qp = np.eye(3) if k == 0 else Q[k - 1]
+            op = np.zeros(3) if k == 0 else o[k - 1]
+            Ck = Qp.T @ Q[k]
+            tk = Qp.T @ (o[k] - op)
+            Cs = cst(Ck)
+            ts = [num(snapf(x)) for x in tk]
+            if jt.kind == "hinge":
+                c = p.named("c%d" % k, se.cos(self.q[k] - num(jt.ref)))
+                sn = p.named("s%d" % k, se.sin(self.q[k] - num(jt.ref)))
+                P.append(V.mm(Cs, _rot(jt.axis, c, sn)))
+                r.append(ts)
+            else:
+                d = p.named("d%d" % k, self.q[k] - num(jt.ref))
+                P.append(Cs)
+                r.append(V.add(ts, V.scale(V.mv(Cs, nvec(jt.axis)), d)))
+        # numeric link inertias (m, h, I about the link origin, link coords)
+        links = [[0.0, np.zeros(3), np.zeros((3, 3))] for _ in range(n)]
+        for bi, b in enumerate(arm.bodies):
+            if bi < self.first_moving or b.mass == 0.0:
+                continue
+            k = max(j for j in range(n) if self.jbody[j] <= bi)
+            G = Q[k].T @ Rb[bi]
+            c = Q[k].T @ (pb[bi] - o[k]) + G @ np.array(b.com)
+            Ic = G @ np.array(b.inertia) @ G.T
+            L = links[k]
+            L[0] += b.mass
+            L[1] = L[1] + b.mass * c
+            L[2] = L[2] + Ic + b.mass * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
+        Ilink = []
+        for m_, h_, I_ in links:
+            if m_ == 0.0:
+                Ilink.append(None)
+            else:
+                Ilink.append((num(m_), [num(snapf(x)) for x in h_], cst(I_)))
+        S = [((nvec(j.axis), nvec((0, 0, 0))) if j.kind == "hinge" else (nvec((0, 0, 0)), nvec(j.axis)))
+             for j in arm.joints]
+
+        def PT(k):
+            return [[P[k][jj][ii] for jj in range(3)] for ii in range(3)]
+
+        def force_up(k, F):
+            """Force (n, f) in link k coords -> link k-1 coords."""
+            f2 = V.mv(P[k], F[1])
+            n2 = V.add(V.mv(P[k], F[0]), V.cross(r[k], f2))
+            return (n2, f2)
+
+        # composites, tip to base
+        comp = [None] * n
+        acc = None
+        for k in range(n - 1, -1, -1):
+            if acc is not None:
+                m_, h_, I_ = acc
+                hy = V.mv(P[k + 1], h_)
+                PI = V.mm(P[k + 1], I_)
+                PIP = V.mm(PI, PT(k + 1))
+                rr = V.dot(r[k + 1], r[k + 1])
+                rh = V.dot(r[k + 1], hy)
+                rk = r[k + 1]
+                I2 = [[p.let(PIP[a][bb] + m_ * ((rr if a == bb else ZERO) - rk[a] * rk[bb])
+                             + (2 * rh if a == bb else ZERO) - rk[a] * hy[bb] - hy[a] * rk[bb])
+                       for bb in range(3)] for a in range(3)]
+                acc = (m_, V.add(V.scale(rk, m_), hy), I2)
+            if Ilink[k] is not None:
+                acc = Ilink[k] if acc is None else (p.let(acc[0] + Ilink[k][0]), V.add(acc[1], Ilink[k][1]),
+                                                    [V.add(acc[2][a], Ilink[k][2][a]) for a in range(3)])
+            comp[k] = acc
+        # M
+        Mm = [[ZERO] * n for _ in range(n)]
+        for i in range(n):
+            if comp[i] is None:
+                continue
+            F = self.Imul(comp[i], S[i])
+            Mm[i][i] = self.sdot(S[i], F)
+            for j in range(i - 1, -1, -1):
+                F = force_up(j + 1, F)
+                Mm[i][j] = Mm[j][i] = self.sdot(S[j], F)
+        # g: gravity in link coords
+        gl = nvec(arm.gravity)
+        gg = []
+        for k in range(n):
+            gl = V.mv(PT(k), gl)
+            if comp[k] is None:
+                gg.append(ZERO)
+                continue
+            m_, h_, _ = comp[k]
+            W = (V.cross(h_, gl), V.scale(gl, m_))
+            gg.append(p.let(-self.sdot(S[k], W)))
+        # Cdq: link-frame RNEA
+        z3 = nvec((0, 0, 0))
+        vel, acc2 = (z3, z3), (z3, z3)
+        fs = []
+        for k in range(n):
+            w, v = vel
+            w2 = V.mv(PT(k), w)
+            v2 = V.mv(PT(k), V.add(v, V.cross(w, r[k])))
+            aw, av = acc2
+            aw2 = V.mv(PT(k), aw)
+            av2 = V.mv(PT(k), V.add(av, V.cross(aw, r[k])))
+            vel = (V.add(w2, V.scale(S[k][0], self.dq[k])), V.add(v2, V.scale(S[k][1], self.dq[k])))
+            cr = self.crm(vel, S[k])
+            acc2 = (V.add(aw2, V.scale(cr[0], self.dq[k])), V.add(av2, V.scale(cr[1], self.dq[k])))
+            if Ilink[k] is None:
+                fs.append(None)
+                continue
+            f1 = self.Imul(Ilink[k], acc2)
+            f2 = self.crf(vel, self.Imul(Ilink[k], vel))
+            fs.append((V.add(f1[0], f2[0]), V.add(f1[1], f2[1])))
+        cq = [ZERO] * n
+        F = None
+        for k in range(n - 1, -1, -1):
+            if F is not None:
+                F = force_up(k + 1, F)
+            if fs[k] is not None:
+                F = fs[k] if F is None else (V.add(F[0], fs[k][0]), V.add(F[1], fs[k][1]))
+            if F is not None:
+                cq[k] = self.sdot(S[k], F)
+        self.M, self.g, self.Cdq = Mm, gg, cq
 
     # spatial helpers
     def Imul(self, I, v):

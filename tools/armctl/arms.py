@@ -236,14 +236,22 @@ class Arm:
             if rc != 0:
                 raise ValueError("armctl_rot_mat_to_quat failed (%d)" % rc)
             return out
-        # Fallback when libarmctl is not built: same convention (w >= 0).
-        tr = np.trace(R)
-        w = math.sqrt(max(0.0, 1 + tr)) / 2
-        x = math.copysign(math.sqrt(max(0.0, 1 + R[0, 0] - R[1, 1] - R[2, 2])) / 2, R[2, 1] - R[1, 2])
-        y = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] + R[1, 1] - R[2, 2])) / 2, R[0, 2] - R[2, 0])
-        z = math.copysign(math.sqrt(max(0.0, 1 - R[0, 0] - R[1, 1] + R[2, 2])) / 2, R[1, 0] - R[0, 1])
-        out[:] = (w, x, y, z)
-        return out / np.linalg.norm(out)
+        # Fallback when libarmctl is not built: Shepperd's method, same convention (w >= 0).
+        tr = R[0, 0] + R[1, 1] + R[2, 2]
+        if tr > 0:
+            w = 0.5 * math.sqrt(1 + tr)
+            out[:] = (w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w))
+        elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+            x = 0.5 * math.sqrt(1 + R[0, 0] - R[1, 1] - R[2, 2])
+            out[:] = ((R[2, 1] - R[1, 2]) / (4 * x), x, (R[0, 1] + R[1, 0]) / (4 * x), (R[0, 2] + R[2, 0]) / (4 * x))
+        elif R[1, 1] > R[2, 2]:
+            y = 0.5 * math.sqrt(1 - R[0, 0] + R[1, 1] - R[2, 2])
+            out[:] = ((R[0, 2] - R[2, 0]) / (4 * y), (R[0, 1] + R[1, 0]) / (4 * y), y, (R[1, 2] + R[2, 1]) / (4 * y))
+        else:
+            z = 0.5 * math.sqrt(1 - R[0, 0] - R[1, 1] + R[2, 2])
+            out[:] = ((R[1, 0] - R[0, 1]) / (4 * z), (R[0, 2] + R[2, 0]) / (4 * z), (R[1, 2] + R[2, 1]) / (4 * z), z)
+        out /= np.linalg.norm(out)
+        return -out if out[0] < 0 else out
 
     def J(self, name, q, x=None):
         """Geometric Jacobian (6 x ndof, rows vx vy vz wx wy wz) of the frame origin or point x."""
