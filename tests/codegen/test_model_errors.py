@@ -17,7 +17,28 @@ import sys
 
 import pytest
 
-from conftest import REPO
+
+def _conftest():
+    """This folder's conftest module (the instance pytest loaded, found by path).
+
+    `from conftest import ...` would be ambiguous: tests/python has a
+    conftest.py too, and both are plain modules named "conftest"."""
+    import importlib.util
+    import pathlib
+    import sys
+    path = pathlib.Path(__file__).resolve().parent / "conftest.py"
+    for mod in list(sys.modules.values()):
+        f = getattr(mod, "__file__", None)
+        if f and pathlib.Path(f).resolve() == path:
+            return mod
+    spec = importlib.util.spec_from_file_location("codegen_conftest", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    sys.modules["codegen_conftest"] = mod
+    return mod
+
+
+REPO = _conftest().REPO
 
 ARM_BODY = """
     <body name="link1" pos="0 0 0.1">
