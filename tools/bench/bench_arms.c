@@ -16,7 +16,8 @@
  * calls over different states (per-call time = batch time / BATCH), because
  * clock_gettime costs tens of ns, comparable to the smallest functions. The
  * median and p99 are over batches, so p99 is a tail of batch means, not of
- * single calls. Before timing, one state is cross-checked (M, g + Cdq, J)
+ * single calls. The fused call and the MuJoCo baselines are timed in
+ * alternating batches so that the ratio compares them under the same load. Before timing, one state is cross-checked (M, g + Cdq, J)
  * against MuJoCo and the largest differences are printed, so the comparison
  * is known to be between equal computations.
  *
@@ -76,12 +77,13 @@ static double uniform(unsigned long long *s, double lo, double hi)
     return lo + (hi - lo) * (double)(*s >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* Load MuJoCo state k: chain joints from the table, the rest at qpos0, at rest. */
+/* Load MuJoCo state k into the chain joints. The other joints were set to
+ * qpos0 with zero velocity once in main and nothing changes them, so the
+ * baseline pays only for the n writes the generated code's q/dq arguments
+ * replace. */
 static void mj_set_state(bench *b, int k)
 {
     int i;
-    mju_copy(b->d->qpos, b->m->qpos0, b->m->nq);
-    mju_zero(b->d->qvel, b->m->nv);
     for (i = 0; i < b->n; i++) {
         b->d->qpos[b->qadr[i]] = b->q[k][i];
         b->d->qvel[b->dofadr[i]] = b->dq[k][i];
@@ -117,25 +119,33 @@ static void call(bench *b, enum fn f, int k)
     }
 }
 
-/* Time fn over `batches` batches; per-call median and p99 in microseconds. */
-static void time_fn(bench *b, enum fn f, int batches, double *med, double *p99)
+/* Time the nf functions fs[] over `batches` rounds; each round runs one batch
+ * of every function in turn, so functions compared with each other see the
+ * same machine load (the machine is shared). Per-call median and p99 in us. */
+static void time_fns(bench *b, const enum fn *fs, int nf, int batches, double *med, double *p99)
 {
-    double *s = malloc(sizeof(double) * (size_t)batches);
-    int i, j, k = 0;
+    double *s = malloc(sizeof(double) * (size_t)batches * (size_t)nf);
+    int i, j, r, k = 0;
     if (!s) { fprintf(stderr, "bench_arms: out of memory\n"); exit(1); }
-    for (i = 0; i < 200; i++) call(b, f, i % NSTATES); /* warm caches and branch predictors */
+    for (r = 0; r < nf; r++)
+        for (i = 0; i < 200; i++) call(b, fs[r], i % NSTATES); /* warm caches and branch predictors */
     for (i = 0; i < batches; i++) {
-        double t0 = now_us();
-        for (j = 0; j < BATCH; j++) {
-            call(b, f, k);
-            k = (k + 1) % NSTATES;
+        for (r = 0; r < nf; r++) {
+            double t0 = now_us();
+            for (j = 0; j < BATCH; j++) {
+                call(b, fs[r], (k + j) % NSTATES);
+            }
+            s[r * batches + i] = (now_us() - t0) / BATCH;
         }
-        s[i] = (now_us() - t0) / BATCH;
+        k = (k + BATCH) % NSTATES;
         b->sink += b->M[0] + b->g[0] + b->c[0] + b->J[0] + b->T[3] + b->dJ[0] + b->C[0] + b->bias[0] + b->mjM[0];
     }
-    qsort(s, (size_t)batches, sizeof(double), cmp_double);
-    *med = s[batches / 2];
-    *p99 = s[(int)(0.99 * (batches - 1))];
+    for (r = 0; r < nf; r++) {
+        double *sr = s + r * batches;
+        qsort(sr, (size_t)batches, sizeof(double), cmp_double);
+        med[r] = sr[batches / 2];
+        p99[r] = sr[(int)(0.99 * (batches - 1))];
+    }
     free(s);
 }
 
@@ -209,17 +219,25 @@ int main(int argc, char **argv)
     b.bias = calloc((size_t)b.m->nv, sizeof(double));
     if (!b.mjM || !b.jacp || !b.jacr || !b.bias) { fprintf(stderr, "bench_arms: out of memory\n"); return 1; }
 
+    mju_copy(b.d->qpos, b.m->qpos0, b.m->nq);
+    mju_zero(b.d->qvel, b.m->nv);
     cross_check(&b, 0, &eM, &eb, &eJ);
 
     for (i = 0; i < (int)(sizeof fns / sizeof fns[0]); i++) {
         if (fns[i].f == F_DJ && !b.arm->dJ) continue;
         if (fns[i].f == F_C && !b.arm->C) continue;
-        time_fn(&b, fns[i].f, batches, &med, &p99);
+        time_fns(&b, &fns[i].f, 1, batches, &med, &p99);
         printf("bench: %s_%s median_us=%.4f p99_us=%.4f ndof=%d\n", name, fns[i].suffix, med, p99, b.n);
     }
-    time_fn(&b, F_MJSEQ, batches, &mj_med, &mj_p99);
-    time_fn(&b, F_MJSEQ_VEL, batches, &mjv_med, &mjv_p99);
-    time_fn(&b, F_OSC, batches, &med, &p99);
+    {
+        /* the fused call and both baselines, interleaved */
+        const enum fn cmp[3] = {F_OSC, F_MJSEQ, F_MJSEQ_VEL};
+        double md[3], pp[3];
+        time_fns(&b, cmp, 3, batches, md, pp);
+        med = md[0]; p99 = pp[0];
+        mj_med = md[1]; mj_p99 = pp[1];
+        mjv_med = md[2]; mjv_p99 = pp[2];
+    }
     printf("bench: %s_mujoco_sequence median_us=%.4f p99_us=%.4f nv=%d\n", name, mj_med, mj_p99, b.m->nv);
     printf("bench: %s_mujoco_sequence_comvel median_us=%.4f p99_us=%.4f nv=%d\n", name, mjv_med, mjv_p99, b.m->nv);
     printf("bench: %s_osc_terms median_us=%.4f p99_us=%.4f vs=mujoco_sequence ratio=%.2f "
