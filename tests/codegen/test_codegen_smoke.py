@@ -185,3 +185,15 @@ def test_input_validation():
     with pytest.raises(KeyError, match="link1:com"):
         arm.J("no_such_frame", [0.0, 0.0])
     assert arm.frames[arm.frames.index("EE")] == "EE" and arm.ee_frame == "EE"
+
+
+def test_concurrent_loads_share_one_cache_entry(tmp_path):
+    env = dict(os.environ, ARMCTL_CACHE=str(tmp_path / "cache"), ARMCTL_BUILD=str(tmp_path / "nobuild"))
+    code = ("from armctl import arms; a = arms.load(%r); print(a._lib._name); "
+            "assert abs(a.M([0.1, 0.0, 0.2])[0, 0]) > 0" % str(BRANCHY))
+    procs = [subprocess.Popen([PY, "-c", code], env=env, stdout=subprocess.PIPE, text=True) for _ in range(3)]
+    outs = [p.communicate()[0].strip() for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    assert len(set(outs)) == 1
+    entries = [d.name for d in (tmp_path / "cache").iterdir()]
+    assert len(entries) == 1 and not entries[0].startswith(".tmp")

@@ -111,6 +111,7 @@ def _locate(path, name, ee, build_first):
     if not so.exists():
         root.mkdir(parents=True, exist_ok=True)
         tmp = pathlib.Path(tempfile.mkdtemp(prefix=".tmp-" + name + "-", dir=root))
+        os.chmod(tmp, 0o755)
         try:
             cb.generate(path, name, tmp, ee=ee, shared=True, progress=False, key=key)
             try:
@@ -226,16 +227,11 @@ class Arm:
         """Orientation of the frame as a unit quaternion [w x y z], w >= 0."""
         R = np.ascontiguousarray(self.R(name, q))
         out = np.zeros(4)
-        lib = None
         try:
-            lib = _lib.lib()
-        except OSError:
-            lib = None
-        if lib is not None and hasattr(lib, "armctl_rot_mat_to_quat"):
-            rc = lib.armctl_rot_mat_to_quat(_ptr(R), _ptr(out))
-            if rc != 0:
-                raise ValueError("armctl_rot_mat_to_quat failed (%d)" % rc)
-            return out
+            from . import transformations
+            return transformations.quaternion_from_matrix(R)
+        except (ImportError, OSError, AttributeError):
+            pass
         # Fallback when libarmctl is not built: Shepperd's method, same convention (w >= 0).
         tr = R[0, 0] + R[1, 1] + R[2, 2]
         if tr > 0:
