@@ -150,10 +150,10 @@ static int read_orient(const armctl_path *p, int kind, const double in[4], doubl
     return ARMCTL_OK;
 }
 
+/* p is the plan under construction (a copy), so failing changes nothing the caller holds. */
 static int fail(armctl_path *p, const char *arg, int rc)
 {
     p->err_arg = arg;
-    p->planned = 0;
     return rc;
 }
 
@@ -167,11 +167,52 @@ static int check_speed(armctl_path *p, const char *name, double v, double vmax)
     return ARMCTL_OK;
 }
 
-int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
+/* The warped shape: point k of N is start + scale R step(k/(N-1)) (the last
+ * exactly the target), cumulative arc length in *len. Written into tb
+ * (N x 4: s, x, y, z) unless tb is NULL, so the plan can be checked before
+ * the caller's table is touched. */
+static int warp(const armctl_path *p, double *tb, double *len)
 {
-    assert(p && req && p->table);
+    const int N = p->n_pts;
+    double d[3], R[9], sh[3], prev[3], cur[3], s = 0.0;
+    for (int i = 0; i < 3; i++)
+        d[i] = p->target[i] - p->start[i];
+    const double dist = norm3(d);
+    const double n[3] = { d[0] / dist, d[1] / dist, d[2] / dist }, scale = dist / sqrt(3.0);
+    align_rot(n, R);
+    memcpy(prev, p->start, sizeof prev);
+    if (tb) {
+        tb[0] = 0.0;
+        memcpy(tb + 1, p->start, 3 * sizeof(double));
+    }
+    for (int k = 1; k < N; k++) {
+        if (k == N - 1) {
+            memcpy(cur, p->target, sizeof cur);   /* exact endpoint */
+        } else {
+            int rc = armctl_path_pos_step(&p->pos, (double)k / (double)(N - 1), sh);
+            if (rc)
+                return rc;
+            for (int i = 0; i < 3; i++)
+                cur[i] = p->start[i] + scale * (R[3 * i] * sh[0] + R[3 * i + 1] * sh[1]
+                                                + R[3 * i + 2] * sh[2]);
+        }
+        const double seg[3] = { cur[0] - prev[0], cur[1] - prev[1], cur[2] - prev[2] };
+        s += norm3(seg);
+        if (tb) {
+            tb[4 * k] = s;
+            memcpy(tb + 4 * k + 1, cur, sizeof cur);
+        }
+        memcpy(prev, cur, sizeof prev);
+    }
+    *len = s;
+    return ARMCTL_OK;
+}
+
+/* Validate req and solve the plan into p (a copy of the caller's plan)
+ * without writing the shape table; p->err_arg names the bad field. */
+static int plan(armctl_path *p, const armctl_path_request *req)
+{
     int rc;
-    p->planned = 0;
     p->err_arg = NULL;
 
     /* ---- validate ---- */
@@ -234,9 +275,7 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
     memcpy(p->start, req->start_position, sizeof p->start);
     memcpy(p->target, req->target_position, sizeof p->target);
 
-    /* ---- shape table ---- */
-    int N = p->n_pts;
-    double *tb = p->table;
+    /* ---- shape length (the table itself is written once the plan is valid) ---- */
     if (dist < ARMCTL_PATH_MIN_DISTANCE) {
         if (!p->has_orient || p->theta < ARMCTL_PATH_MIN_ANGLE)
             return fail(p, "target_position", ARMCTL_EINVAL);   /* nothing to do */
@@ -244,28 +283,9 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
         p->D = p->theta;
         memcpy(p->target, p->start, sizeof p->target);
     } else {
-        double n[3] = { d[0] / dist, d[1] / dist, d[2] / dist }, R[9], sh[3];
-        double scale = dist / sqrt(3.0);
-        align_rot(n, R);
         p->pure_rot = 0;
-        tb[0] = 0.0;
-        memcpy(tb + 1, p->start, 3 * sizeof(double));
-        for (int k = 1; k < N; k++) {
-            double *row = tb + 4 * k, *prev = row - 4;
-            if (k == N - 1) {
-                memcpy(row + 1, p->target, 3 * sizeof(double));   /* exact endpoint */
-            } else {
-                rc = armctl_path_pos_step(&p->pos, (double)k / (double)(N - 1), sh);
-                if (rc)
-                    return fail(p, "pos_profile", rc);
-                for (int i = 0; i < 3; i++)
-                    row[1 + i] = p->start[i] + scale * (R[3 * i] * sh[0] + R[3 * i + 1] * sh[1]
-                                                        + R[3 * i + 2] * sh[2]);
-            }
-            double seg[3] = { row[1] - prev[1], row[2] - prev[2], row[3] - prev[3] };
-            row[0] = prev[0] + norm3(seg);
-        }
-        p->D = tb[4 * (N - 1)];
+        if ((rc = warp(p, NULL, &p->D)))
+            return fail(p, "pos_profile", rc);
     }
 
     /* ---- speed schedule ---- */
@@ -284,7 +304,8 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
         vc = vlow;   /* rounding when d_min == L */
     if (vc > vmax)
         vc = vmax;
-    assert(vc > 0.0);
+    if (!(vc > 0.0))   /* only when a * L underflows (a denormal acceleration) */
+        return fail(p, "vel_profile", ARMCTL_ERANGE);
     p->v0 = v0;
     p->v1 = v1;
     p->vc = vc;
@@ -306,6 +327,30 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
     p->k = 0;
     p->seg = 0;
     p->planned = 1;
+    return ARMCTL_OK;
+}
+
+int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
+{
+    assert(p && req && p->table);
+    armctl_path n = *p;   /* built aside: bad input leaves the caller's plan as it was */
+    int rc = plan(&n, req);
+    if (rc) {
+        p->err_arg = n.err_arg;
+        return rc;
+    }
+    if (!n.pure_rot) {
+        double len;
+        rc = warp(&n, n.table, &len);
+        if (rc || len != n.D) {
+            /* same computation as in plan(), so only a user step that is not
+             * a pure function of t gets here; the table is overwritten now */
+            p->planned = 0;
+            p->err_arg = "pos_profile";
+            return rc ? rc : ARMCTL_EINVAL;
+        }
+    }
+    *p = n;
     return ARMCTL_OK;
 }
 

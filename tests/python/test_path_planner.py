@@ -370,44 +370,64 @@ def test_bad_input_named():
         (dict(start_position=[0, 0, 0], target_position=[0.1, 0, 0], max_velocity=1, target_velocity=1), "target_velocity"),
     ]
     for kw, name in cases:
-        with pytest.raises(ValueError, match=name):
+        with pytest.raises(ValueError, match=rf"^{name}: "):
             planner.generate_path(**kw)
-    with pytest.raises(ValueError, match="axes"):
+    with pytest.raises(ValueError, match=r"^axes: "):
         PathPlanner(lin, gau, axes="rxyy")
-    with pytest.raises(ValueError, match="n_sample_points"):
+    with pytest.raises(ValueError, match=r"^n_sample_points: "):
         pp.Linear(n_sample_points=1)
-    with pytest.raises(ValueError, match="n_sample_points"):
+    with pytest.raises(ValueError, match=r"^n_sample_points: "):
         pp.Ellipse(n_sample_points=0)
-    with pytest.raises(ValueError, match="acceleration"):
+    with pytest.raises(ValueError, match=r"^acceleration: "):
         vp.Gaussian(acceleration=0)
-    with pytest.raises(ValueError, match="acceleration"):
+    with pytest.raises(ValueError, match=r"^acceleration: "):
         vp.Linear(acceleration=np.nan)
-    with pytest.raises(ValueError, match="dt"):
+    with pytest.raises(ValueError, match=r"^dt: "):
         vp.Linear(dt=-1e-3)
-    with pytest.raises(ValueError, match="n_sigma"):
+    with pytest.raises(ValueError, match=r"^n_sigma: "):
         vp.Gaussian(n_sigma=0)
-    with pytest.raises(ValueError, match="n_sigma"):
+    with pytest.raises(ValueError, match=r"^n_sigma: "):
         vp.Gaussian(n_sigma=100)
-    with pytest.raises(ValueError, match="cycles"):
+    with pytest.raises(ValueError, match=r"^cycles: "):
         pp.SinCurve(axes=["x"], cycles=[1.5, 1, 1])
-    with pytest.raises(ValueError, match="axes"):
+    with pytest.raises(ValueError, match=r"^axes: "):
         pp.SinCurve(axes=["w"])
-    with pytest.raises(ValueError, match="plane"):
+    with pytest.raises(ValueError, match=r"^plane: "):
         pp.Ellipse(plane="xq")
-    with pytest.raises(ValueError, match="horz_stretch"):
+    with pytest.raises(ValueError, match=r"^horz_stretch: "):
         pp.Ellipse(horz_stretch=np.inf)
-    with pytest.raises(ValueError, match="x"):
+    with pytest.raises(ValueError, match=r"^x: "):
         pp.FromPoints([0, 0.6, 0.5, 1], np.zeros((3, 4)))
-    with pytest.raises(ValueError, match="y"):
+    with pytest.raises(ValueError, match=r"^y: "):
         pp.FromPoints([0, 0.5, 1], [[0, 0.5, 0.9], [0, 0.5, 1], [0, 0.5, 1]])
-    with pytest.raises(ValueError, match="step"):
+    with pytest.raises(ValueError, match=r"^step: "):
         pp.Callback(lambda t: [t, t, 0.5 * t])
-    with pytest.raises(ValueError, match="step"):
+    with pytest.raises(ValueError, match=r"^step: "):
         pp.Callback(lambda t: 1 / 0)
-    with pytest.raises(ValueError, match="target_velocity"):
+    with pytest.raises(ValueError, match=r"^target_velocity: "):
         gau.generate(0, -1)
-    with pytest.raises(ValueError, match="t"):
+    with pytest.raises(ValueError, match=r"^t: "):
         lin.step(1.5)
+
+
+def test_rejected_request_keeps_running_plan():
+    """A bad request raises and loses nothing: the plan being streamed goes on."""
+    planner = PathPlanner(pp.Ellipse(horz_stretch=0.3), vp.Gaussian(dt=DT, acceleration=2))
+    path = planner.generate_path([0, 0, 0], [0.2, 0.1, -0.1], max_velocity=0.5).copy()
+    half = len(path) // 2
+    for k in range(half):
+        planner.next()
+    for kw in (dict(max_velocity=-1),
+               dict(max_velocity=1, target_velocity=1),          # 0.1 m too short for 1 m/s
+               dict(max_velocity=1, start_orientation=[1, 0, 0, 0],
+                    target_orientation=[2, 0, 0, 0])):
+        with pytest.raises(ValueError):
+            planner.generate_path([0.5, 0.5, 0.5], [0.6, 0.5, 0.5], **kw)
+    assert planner.n_timesteps == len(path)
+    np.testing.assert_array_equal(planner.path, path)
+    rest = np.array([planner.next() for _ in range(half, len(path))])
+    np.testing.assert_array_equal(rest, path[half:])
+    np.testing.assert_array_equal(planner.sample(1e9), path[-1])
 
 
 def test_plot_saves_file(tmp_path, monkeypatch):

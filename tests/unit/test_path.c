@@ -340,6 +340,66 @@ static void test_bad_input(void **state)
     assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, 10), ARMCTL_ESIZE);
 }
 
+/* A rejected request loses nothing: the plan that was running keeps
+ * streaming the same rows, and its shape table is untouched. */
+static void test_failed_generate_keeps_plan(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r, bad;
+    static double before[2000 * 6];
+    double row[12];
+    make_planner(&p, 1, NULL);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.2;
+    r.target_position[1] = -0.1;
+    r.max_velocity = 0.5;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    const int n = armctl_path_n_timesteps(&p);
+    assert_true(n > 10 && n <= 2000);
+    assert_int_equal(armctl_path_write(&p, before, 2000), ARMCTL_OK);
+    for (int k = 0; k < n / 2; k++)   /* part-way through the path */
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+    double table[10 * 4];
+    memcpy(table, p.table, sizeof table);
+
+    /* each fails at a different stage: validation, orientation, shape length, schedule */
+    for (int c = 0; c < 4; c++) {
+        bad = r;
+        const char *arg = NULL;
+        int want = 0;
+        if (c == 0) {
+            bad.max_velocity = -1.0;
+            arg = "max_velocity", want = ARMCTL_EINVAL;
+        } else if (c == 1) {
+            bad.orientation = ARMCTL_PATH_ORIENT_QUAT;
+            bad.start_orientation[0] = 1.0;
+            bad.target_orientation[0] = 2.0;
+            arg = "target_orientation", want = ARMCTL_EINVAL;
+        } else if (c == 2) {
+            /* another line (its shape would overwrite the table), too short
+             * to reach 0.5 m/s from rest: rejected after the shape is measured */
+            bad.target_position[0] = 0.0;
+            bad.target_position[1] = 0.0;
+            bad.target_position[2] = 1e-3;
+            bad.target_velocity = 0.5;
+            arg = "target_velocity", want = ARMCTL_ERANGE;
+        } else {
+            bad.target_position[2] = INFINITY;
+            arg = "target_position", want = ARMCTL_ENONFINITE;
+        }
+        assert_int_equal(armctl_path_generate(&p, &bad), want);
+        assert_string_equal(armctl_path_err_arg(&p), arg);
+        assert_int_equal(armctl_path_n_timesteps(&p), n);
+        assert_memory_equal(p.table, table, sizeof table);
+    }
+    for (int k = n / 2; k < n; k++) {   /* the stream resumes where it was */
+        assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+        assert_memory_equal(row, before + 6 * k, 6 * sizeof(double));
+    }
+    assert_true(dist3(row, r.target_position) == 0.0);
+}
+
 static void test_sample_matches_next_and_write(void **state)
 {
     (void)state;
@@ -430,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_cruise_and_antiparallel),
         cmocka_unit_test(test_reorientation),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_failed_generate_keeps_plan),
         cmocka_unit_test(test_sample_matches_next_and_write),
         cmocka_unit_test(test_no_allocation),
     };

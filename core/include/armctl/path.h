@@ -186,12 +186,16 @@ int armctl_path_init(armctl_path *p, const armctl_path_pos_profile *pos,
 /* Fill a request with defaults: all zeros (so Euler orientations 0), max_velocity 1,
  * orientation ARMCTL_PATH_ORIENT_NONE. */
 void armctl_path_request_default(armctl_path_request *r);
-/* Plan a path and rewind the cursor. On failure the previous plan is
- * dropped, p->err_arg names the bad field and the status says why:
+/* Plan a path and rewind the cursor. On failure p->err_arg names the bad
+ * field and the previous plan, if any, is kept unchanged (still streaming,
+ * so a bad request loses nothing); the status says why:
  * ARMCTL_ENONFINITE NaN/Inf, ARMCTL_EINVAL max_velocity <= 0, negative speed,
  * non-unit quaternion, zero distance without rotation; ARMCTL_ERANGE a start
  * or target speed above max_velocity, or a path too short to change from the
- * start to the target speed at the profile's acceleration. */
+ * start to the target speed at the profile's acceleration (or a denormal
+ * acceleration), ARMCTL_ESIZE a path of more rows than an int counts. A user
+ * step must be a pure function of t: one whose samples change between the
+ * check and the write drops the plan (ARMCTL_EINVAL, "pos_profile"). */
 int armctl_path_generate(armctl_path *p, const armctl_path_request *req);
 /* Values in one row: 6 (pos, vel) or 12 (pos, vel, Euler angles, omega). */
 int armctl_path_row_len(const armctl_path *p);
