@@ -23,7 +23,11 @@ REPO = HERE.parents[1]
 sys.path.insert(0, str(REPO / "tests" / "python"))
 sys.path.insert(0, str(HERE))
 
+# The shipped arms (must exist), then any other model in sim/models
+# (e.g. ur5e, the DH/URDF example's MJCF twin; the demo arm).
 SHIPPED = ("onejoint", "twojoint", "threejoint", "ur5", "jaco2")
+SHIPPED = SHIPPED + tuple(sorted(p.stem for p in (REPO / "sim" / "models").glob("*.xml")
+                                 if p.stem not in SHIPPED))
 # Random arms: seeds 0..6 give 2..8 joints (ndof = 2 + seed % 7) and between
 # them every form (test_random_arms_cover_every_form checks that).
 RANDOM_SEEDS = tuple(range(7))
