@@ -12,7 +12,9 @@
 #   LIBARMLCM        static library of the generated C (link with $(LCM_LIBS))
 #   LCMTYPES_CFLAGS  -I for the generated headers plus LCM's own
 #   ARMCTL_MSG_OBJS  core/daemon/msg_decode.o + msg_check.o (checked decoding
-#                    and validation of every type), built with $(CFLAGS)
+#                    and validation of every type), built with $(CFLAGS);
+#                    link them before libarmctl.a (PATH checks use the planner's
+#                    profile constructors)
 
 LCMTYPES_SRCS   := $(sort $(wildcard lcmtypes/*.lcm))
 LCMTYPES_NAMES  := $(basename $(notdir $(LCMTYPES_SRCS)))

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 #include "msg_check.h"
+#include "armctl/path.h"
 
 /* Status that goes with each reason (msg_check.h table). */
 static int reject(int *reason, int why)
@@ -237,7 +238,62 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
     if (!(m->acceleration > 0) || !(m->dt > 0) ||
         (m->vel_profile == ARMLCM_PATH_REQUEST_T_VEL_GAUSSIAN && !(m->gauss_n_sigma > 0)))
         return reject(reason, ARMCTL_MSG_RANGE);
+    /* The planner's constructors have the last word on what the checks above
+     * cannot see (step(0) = 0 and step(1) = 1 of the points, integer sine
+     * cycles, points_t covering [0, 1], n_sigma's upper bound), so an accepted
+     * PATH always builds its profiles. */
+    {
+        armctl_path_pos_profile pos;
+        armctl_path_vel_profile vel;
+        if (armctl_msg_path_profiles(m, &pos, &vel))
+            return reject(reason, ARMCTL_MSG_RANGE);
+    }
     return accept(reason);
+}
+
+int armctl_msg_path_profiles(const armlcm_path_request_t *m, armctl_path_pos_profile *pos,
+                             armctl_path_vel_profile *vel)
+{
+    static const char xyz[] = "xyz";
+    int rc;
+    switch (m->pos_profile) {
+    case ARMLCM_PATH_REQUEST_T_POS_LINEAR:
+        rc = armctl_path_pos_linear(pos, m->n_sample_points);
+        break;
+    case ARMLCM_PATH_REQUEST_T_POS_SIN_CURVE: {
+        char axes[4];
+        int n = 0;
+        for (int i = 0; i < 3; i++)
+            if (m->sin_axes[i])
+                axes[n++] = xyz[i];
+        axes[n] = '\0';
+        rc = armctl_path_pos_sin(pos, axes, m->sin_cycles, m->n_sample_points);
+        break;
+    }
+    case ARMLCM_PATH_REQUEST_T_POS_ELLIPSE: {
+        if (m->ellipse_plane[0] < 0 || m->ellipse_plane[0] > 2 || m->ellipse_plane[1] < 0 ||
+            m->ellipse_plane[1] > 2)
+            return ARMCTL_EINVAL;
+        const char plane[3] = { xyz[m->ellipse_plane[0]], xyz[m->ellipse_plane[1]], '\0' };
+        rc = armctl_path_pos_ellipse(pos, m->ellipse_stretch, plane, m->n_sample_points);
+        break;
+    }
+    case ARMLCM_PATH_REQUEST_T_POS_FROM_POINTS:
+        if (m->points_n < 2 || m->points_n > ARMLCM_PATH_REQUEST_T_MAX_POINTS)
+            return ARMCTL_EINVAL;
+        rc = armctl_path_pos_points(pos, m->points_t, &m->points[0][0], m->points_n,
+                                    m->n_sample_points);
+        break;
+    default:
+        return ARMCTL_EINVAL;
+    }
+    if (rc)
+        return rc;
+    if (m->vel_profile == ARMLCM_PATH_REQUEST_T_VEL_GAUSSIAN)
+        return armctl_path_vel_gaussian(vel, m->dt, m->acceleration, m->gauss_n_sigma);
+    if (m->vel_profile == ARMLCM_PATH_REQUEST_T_VEL_LINEAR)
+        return armctl_path_vel_linear(vel, m->dt, m->acceleration);
+    return ARMCTL_EINVAL;
 }
 
 int armctl_msg_check_gains(const armlcm_gains_t *m, int ndof, int *reason)

@@ -20,6 +20,7 @@
 #ifndef ARMCTL_MSG_CHECK_H
 #define ARMCTL_MSG_CHECK_H
 
+#include "armctl/path.h"
 #include "armctl/status.h"
 #include "armlcm_command_t.h"
 #include "armlcm_control_t.h"
@@ -63,8 +64,14 @@ int armctl_msg_check_command(const armlcm_command_t *m, int ndof, int *reason);
  * -1..nframes-1) or JOINT (n as for state, q/dq finite). */
 int armctl_msg_check_target(const armlcm_target_t *m, int ndof, int nframes, int *reason);
 /* PATH: as TARGET for mask/frame/orientation; 0 < max_velocity, start and
- * target velocity in [0, max]; profile ids and their parameters; a > 0, dt > 0. */
+ * target velocity in [0, max]; profile ids and their parameters; a > 0, dt > 0;
+ * and the profiles build (armctl_msg_path_profiles), else ARMCTL_MSG_RANGE. */
 int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, int *reason);
+/* The planner's position and velocity profiles a PATH asks for, from the
+ * core constructors (their status and err_arg on failure; ARMCTL_EINVAL for an
+ * unknown profile id). A FromPoints pos points into *m, which must outlive it. */
+int armctl_msg_path_profiles(const armlcm_path_request_t *m, armctl_path_pos_profile *pos,
+                             armctl_path_vel_profile *vel);
 /* GAINS: every gain finite and >= 0; with use_vmax: vmax, kp, ko, kv > 0; n as for state. */
 int armctl_msg_check_gains(const armlcm_gains_t *m, int ndof, int *reason);
 /* CONTROL: op one of OP_*; controller one of CONTROLLER_* for OP_SWITCH_CONTROLLER. */

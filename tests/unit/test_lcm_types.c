@@ -501,6 +501,76 @@ static armlcm_path_request_t good_path(void)
     return p;
 }
 
+/* What only the planner's constructors know is checked too, and the
+ * profiles armctl_msg_path_profiles builds are the ones asked for. */
+static void test_check_path_request_profiles(void **state)
+{
+    armlcm_path_request_t p = good_path();
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    double out[3];
+    (void)state;
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_int_equal(pos.kind, ARMCTL_PATH_POS_LINEAR);
+    assert_int_equal(pos.n_sample_points, 10);
+    assert_int_equal(vel.kind, ARMCTL_PATH_VEL_GAUSSIAN);
+    assert_true(vel.dt == 1e-3 && vel.acceleration == 1.0 && vel.n_sigma == 3.0);
+    p.gauss_n_sigma = 50;   /* > 0, but e^(n^2/2) overflows the ramp shape */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.vel_profile = ARMLCM_PATH_REQUEST_T_VEL_LINEAR;   /* unused by a linear ramp */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_int_equal(vel.kind, ARMCTL_PATH_VEL_LINEAR);
+
+    p = good_path();
+    p.pos_profile = ARMLCM_PATH_REQUEST_T_POS_SIN_CURVE;
+    p.sin_axes[0] = p.sin_axes[2] = 1;
+    p.sin_cycles[0] = 1;
+    p.sin_cycles[1] = 7;   /* not a sine axis: unused */
+    p.sin_cycles[2] = 2;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_int_equal(pos.kind, ARMCTL_PATH_POS_SIN);
+    assert_true(pos.sin_on[0] && !pos.sin_on[1] && pos.sin_on[2]);
+    assert_int_equal(armctl_path_pos_step(&pos, 0.25, out), ARMCTL_OK);
+    assert_true(out[1] == 0.25);   /* y follows t; x is sin(pi/8), z sin(5 pi/8) */
+    assert_true(fabs(out[0] - sin(3.14159265358979323846 / 8)) < 1e-15);
+    assert_true(fabs(out[2] - sin(5 * 3.14159265358979323846 / 8)) < 1e-15);
+    p.sin_cycles[2] = 1.5;   /* step(1) != 1 */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+
+    p = good_path();
+    p.pos_profile = ARMLCM_PATH_REQUEST_T_POS_ELLIPSE;
+    p.ellipse_stretch = 0.5;
+    p.ellipse_plane[0] = 2;
+    p.ellipse_plane[1] = 0;
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_true(pos.kind == ARMCTL_PATH_POS_ELLIPSE && pos.plane[0] == 2 && pos.plane[1] == 0);
+    assert_true(pos.horz_stretch == 0.5);
+
+    p = good_path();
+    p.pos_profile = ARMLCM_PATH_REQUEST_T_POS_FROM_POINTS;
+    p.points_n = 3;
+    p.points_t[1] = 0.5;
+    p.points_t[2] = 1.0;
+    p.points[1][0] = 0.2;
+    p.points[2][0] = p.points[2][1] = p.points[2][2] = 1.0;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_true(pos.kind == ARMCTL_PATH_POS_POINTS && pos.n_points == 3);
+    assert_ptr_equal(pos.times, p.points_t);
+    p.points_t[2] = 0.9;   /* increasing, in [0, 1], but does not reach t = 1 */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.points_t[2] = 1.0;
+    p.points[2][1] = 0.8;   /* shape(1) != 1 */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.points[2][1] = 1.0;
+    p.points[0][2] = 0.1;   /* shape(0) != 0 */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.pos_profile = 9;
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_EINVAL);
+}
+
 static void test_check_path_request(void **state)
 {
     armlcm_path_request_t p = good_path();
@@ -730,6 +800,7 @@ int main(void)
         cmocka_unit_test(test_check_command),
         cmocka_unit_test(test_check_target),
         cmocka_unit_test(test_check_path_request),
+        cmocka_unit_test(test_check_path_request_profiles),
         cmocka_unit_test(test_check_gains),
         cmocka_unit_test(test_check_control),
         cmocka_unit_test(test_check_status),
