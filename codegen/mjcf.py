@@ -465,6 +465,8 @@ def parse(text, source, ee="EE", name=None):
         el = n["el"]
         check_children(n)
         a = dict(el.attrib)
+        if a.get("mocap") == "true":
+            r.fail(el, "a mocap body in the arm chain is not supported (its pose is not a function of q)")
         pos = r.floats(el, "pos", 3, a) if "pos" in a else (0.0, 0.0, 0.0)
         quat = r.orientation(el, a)
         joints = []
@@ -542,6 +544,8 @@ def parse(text, source, ee="EE", name=None):
         for sel, sa in n["sites"]:
             if not sa.get("name"):
                 continue
+            if "fromto" in sa:
+                r.fail(sel, "site fromto is not supported (give pos and an orientation)")
             spos = r.floats(sel, "pos", 3, sa) if "pos" in sa else (0.0, 0.0, 0.0)
             sites.append(Site(sa["name"], spos, r.orientation(sel, sa)))
         bodies.append(Body(body_name(n), nid, pos, quat, joints, inert, mass, com, Ic, sites, lumped))

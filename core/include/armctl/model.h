@@ -5,8 +5,15 @@
  * arm code includes only this header and <math.h>.
  *
  * Frames are integer ids in [0, nframes); frame_names maps them to names.
+ * Naming (codegen/README.md): "<body>" = MuJoCo xpos/xmat, "<body>:com" =
+ * xipos/ximat, "<joint>:anchor" = xanchor with the body's xmat, "<site>" =
+ * site_xpos/site_xmat; ee_frame is the EE site. J of a frame is that of the
+ * body-fixed point at the frame origin (as mj_jac); dJ is its exact time
+ * derivative.
  * All arrays are row-major doubles; shapes are given per argument.
- * Every function is pure: no heap, no static mutable state, thread-safe. */
+ * Every function is pure: no heap, no static mutable state, thread-safe.
+ * Sign: g is the torque that HOLDS the arm (M q'' + C q' + g = tau);
+ * abr_control's g has the opposite sign. */
 #ifndef ARMCTL_MODEL_H
 #define ARMCTL_MODEL_H
 
@@ -43,13 +50,13 @@ typedef struct armctl_model {
     /* Geometric Jacobian of the point `offset` (frame coords, NULL = origin).
      * J: 6 x ndof, rows vx vy vz wx wy wz in world axes. Returns 0 or -1. */
     int (*J)(const double *q, int frame, const double *offset, double *J);
-    /* Time derivative of J along dq. dJ: 6 x ndof. Returns 0 or -1. NULL until generated. */
+    /* Time derivative of J along dq. dJ: 6 x ndof. Returns 0 or -1. */
     int (*dJ)(const double *q, const double *dq, int frame, const double *offset, double *dJ);
     /* Joint-space inertia. M: ndof x ndof, symmetric. */
     void (*M)(const double *q, double *M);
     /* Torque that holds the arm against gravity (+g, = qfrc_bias at dq = 0). g: ndof. */
     void (*g)(const double *q, double *g);
-    /* Coriolis/centripetal matrix, Christoffel form. C: ndof x ndof. NULL until generated. */
+    /* Coriolis/centripetal matrix, Christoffel form (C dq = Cdq, dM/dt = C + C^T). C: ndof x ndof. */
     void (*C)(const double *q, const double *dq, double *C);
     /* Coriolis/centripetal torque C(q,dq) dq. c: ndof. */
     void (*Cdq)(const double *q, const double *dq, double *c);
