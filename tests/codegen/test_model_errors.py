@@ -94,6 +94,33 @@ CASES = [
 ]
 IDS = [c[0] for c in CASES]
 
+# Files MuJoCo 2.2 itself rejects: codegen must not build an arm from them
+# either (a typo must never become a silently different arm). Checked via the
+# CLI: non-zero exit and a message naming the file. (case id, model text,
+# word the message must contain)
+_J2 = '<joint name="j2" type="hinge" axis="0 1 0"/>'
+_I2 = 'diaginertia="0.01 0.01 0.005"/>\n        %(j2)s'
+INVALID = [
+    ("zero_axis", _model(j2=_J2.replace('axis="0 1 0"', 'axis="0 0 0"')), "axis"),
+    ("misspelt_element", _model(j2=_J2.replace("<joint", "<jiont")), "jiont"),
+    ("misspelt_attribute", _model(j2=_J2.replace("axis=", "axsi=")), "axsi"),
+    ("unknown_class", _model(j2=_J2.replace('type="hinge"', 'class="nope"')), "nope"),
+    ("triangle_inequality", _model(body=ARM_BODY.replace(_I2, 'diaginertia="0.01 0.01 0.05"/>\n        %(j2)s') % {
+        "j2": _J2, "site": GOOD_SITE}), "inertia"),
+    ("negative_mass", _model(body=ARM_BODY.replace('mass="1" ' + _I2, 'mass="-1" ' + _I2) % {
+        "j2": _J2, "site": GOOD_SITE}), "mass"),
+    ("fullinertia_with_quat", _model(body=ARM_BODY.replace(
+        _I2, 'fullinertia="0.01 0.01 0.005 0 0 0" quat="1 0 0 0"/>\n        %(j2)s') % {
+        "j2": _J2, "site": GOOD_SITE}), "quat"),
+    ("duplicate_joint_name", _model(j2=_J2.replace('name="j2"', 'name="j1"')), "joint"),
+    ("bad_number", _model(j2=_J2.replace('axis="0 1 0"', 'axis="0 1 zero"')), "axis"),
+    ("actuator_unknown_joint", _model().replace("</worldbody>", '</worldbody>\n  <actuator><motor joint="j3"/></actuator>'),
+     "j3"),
+]
+# Accepted by codegen when these tests were written (reported to the codegen
+# owner); strict, so the marker has to go when codegen starts rejecting them.
+CODEGEN_ACCEPTS = {"misspelt_attribute", "triangle_inequality", "fullinertia_with_quat", "actuator_unknown_joint"}
+
 
 def _write(tmp_path, files):
     for name, text in files.items():
@@ -164,3 +191,21 @@ def test_good_model_is_accepted(tmp_path):
     (tmp_path / "m.xml").write_text(_model())
     arm = arms.load(str(tmp_path / "m.xml"))
     assert arm.ndof == 2
+
+
+@pytest.mark.parametrize("cid,text,word", [
+    pytest.param(*c, marks=[pytest.mark.xfail(strict=True, reason="codegen accepts this file MuJoCo rejects")]
+                 if c[0] in CODEGEN_ACCEPTS else []) for c in INVALID], ids=[c[0] for c in INVALID])
+def test_mujoco_rejects_so_codegen_rejects(cid, text, word, tmp_path):
+    import mj22
+    path = tmp_path / "m.xml"
+    path.write_text(text)
+    with pytest.raises(mj22.MjError):
+        mj22.Model(str(path))
+    r = subprocess.run([sys.executable, "-m", "codegen", str(path), "--name", "bad", "--out", str(tmp_path / "out")],
+                       cwd=str(REPO), capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, PYTHONPATH=str(REPO)))
+    assert r.returncode != 0, "codegen accepted %s, which MuJoCo 2.2 rejects" % cid
+    ok, missing = _msg_ok(r.stderr, path, [word])
+    assert ok, "stderr %r does not name the file and %s" % (r.stderr, missing)
+    assert "Traceback" not in r.stderr, r.stderr
