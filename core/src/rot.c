@@ -346,24 +346,26 @@ int armctl_rot_slerp(const double q0[4], const double q1[4], double f, double ou
         memcpy(out, is_unit(q1) ? q1 : b, sizeof b);
         return ARMCTL_OK;
     }
-    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-    if (fabs(1.0 - fabs(d)) < ROT_EPS) { /* same rotation (either sign): nothing to interpolate */
-        memcpy(out, a, sizeof a);
-        return ARMCTL_OK;
-    }
-    if (d < 0.0) { /* shorter arc: use -q1, the same rotation */
-        d = -d;
+    const double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    if (d < 0.0) /* shorter arc: use -q1, the same rotation */
         for (int i = 0; i < 4; i++)
             b[i] = -b[i];
-    }
     /* theta from atan2 of |a - b| and |a + b| is accurate at both ends,
-     * unlike acos(d) near d = 1. */
+     * unlike acos(d) near d = 1, and sin((1-f) theta) / sin(theta) keeps
+     * full relative accuracy however small theta is, so only theta = 0 (the
+     * same rotation, either sign) needs its own branch: a cut-off on d
+     * (1 - |d| < 4 eps, i.e. theta < 8e-8 rad) would return q0 for a
+     * resolvable rotation and jump to q1 at f = 1. */
     double dm = 0.0, dp = 0.0;
     for (int i = 0; i < 4; i++) {
         dm += (a[i] - b[i]) * (a[i] - b[i]);
         dp += (a[i] + b[i]) * (a[i] + b[i]);
     }
     const double theta = 2.0 * atan2(sqrt(dm), sqrt(dp));
+    if (!(sin(theta) > 0.0)) { /* same rotation: nothing to interpolate */
+        memcpy(out, a, sizeof a);
+        return ARMCTL_OK;
+    }
     const double isin = 1.0 / sin(theta);
     const double w0 = sin((1.0 - f) * theta) * isin;
     const double w1 = sin(f * theta) * isin;

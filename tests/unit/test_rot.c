@@ -305,6 +305,15 @@ static void test_slerp(void **state)
     armctl_rot_quat_mul(d, q0, q2);
     assert_int_equal(armctl_rot_slerp(q0, q2, 0.25, out), ARMCTL_OK);
     assert_true(fabs(armctl_rot_quat_angle(q0, out) - 0.25e-7) < 1e-15);
+    /* below the old 1 - |d| < 4 eps cut-off (8e-8 rad): still interpolated, not q0 */
+    for (int e = 8; e <= 14; e += 2) {
+        const double th = pow(10.0, -e);
+        armctl_rot_quat_from_axis_angle(ax, th, d);
+        armctl_rot_quat_mul(d, q0, q2);
+        assert_int_equal(armctl_rot_slerp(q0, q2, 0.25, out), ARMCTL_OK);
+        assert_true(fabs(armctl_rot_quat_angle(q0, out) - 0.25 * th) < 1e-15);
+        assert_true(fabs(armctl_rot_quat_angle(out, q2) - 0.75 * th) < 1e-15);
+    }
     /* errors */
     const double z[4] = {0, 0, 0, 0};
     assert_int_equal(armctl_rot_slerp(q0, q1, -0.1, out), ARMCTL_EINVAL);

@@ -45,8 +45,10 @@ int armctl_rot_euler_to_quat(const double e[3], int axes, double q[4]);
 /* Euler angles under `axes` of a quaternion (normalised first; zero q -> ARMCTL_EINVAL). */
 int armctl_rot_quat_to_euler(const double q[4], int axes, double e[3]);
 /* Spherical linear interpolation along the shorter arc, f in [0, 1]:
- * f = 0 gives q0, f = 1 gives q1 (bit for bit if unit, else normalised), nearly equal
- * inputs give q0, antipodal inputs follow the shorter path. Inputs are
+ * f = 0 gives q0, f = 1 gives q1 (bit for bit if unit, else normalised), the
+ * same rotation (q1 = +-q0) gives q0, nearly equal inputs are interpolated to
+ * full accuracy however small the angle, and q1's sign never matters (the
+ * shorter path is taken). Inputs are
  * normalised first. ARMCTL_EINVAL if f is outside [0, 1] or a q is zero. */
 int armctl_rot_slerp(const double q0[4], const double q1[4], double f, double out[4]);
 /* Angle (rad, in [0, pi]) of the rotation taking q0 to q1 (inputs normalised;
