@@ -1,10 +1,10 @@
 /* demo_ctrl: joint-space PD control with optional gravity compensation.
  *
  * The control law of `make demo`, written against the armctl_model
- * descriptor (it uses only m->ndof, m->g and m->tau_max), so it runs
- * unchanged on the codegen-generated descriptor later. Simpler than
- * abr_control's Joint controller on purpose: u = kp (q* - q) - kv dq + g(q)
- * with no M(q) scaling, because the demo descriptor has no M yet.
+ * descriptor codegen generates (it uses only m->ndof, m->g and m->tau_max).
+ * Simpler than abr_control's Joint controller on purpose: u = kp (q* - q)
+ * - kv dq + g(q) with no M(q) scaling, the smallest law that shows what
+ * gravity compensation does; the real joint controller belongs in core/.
  * The joint error is wrapped to [-pi, pi) as in abr_control. */
 #ifndef DEMO_CTRL_H
 #define DEMO_CTRL_H
