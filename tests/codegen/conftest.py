@@ -38,8 +38,8 @@ def _armctl_cache(tmp_path_factory):
     """Isolate armctl.arms.load's generated-code cache for the whole session.
 
     Arms that are not prebuilt by make (the random ones) are compiled into
-    that cache. gcc -O2 needs ~40 s for a random 8-joint arm's 1.2 MB of
-    straight-line C on this machine, -O0 ~3 s, so the session compiles them
+    that cache. gcc -O2 needs 13-40 s for a random 8-joint arm's ~1 MB of
+    straight-line C on this machine, -O0 a few seconds, so the session compiles them
     through a `cc ... -O0` wrapper (the last -O wins). The shipped arms still
     come from make's -O2 build when it is current. Set ARMCTL_TEST_CC_OPT
     (e.g. -O2) to test with another level.
