@@ -171,3 +171,30 @@ def test_random_arms_cover_every_form():
     assert ndofs == set(range(2, 9))
     # deterministic
     assert randarm.make_arm(3)[0] == randarm.make_arm(3)[0]
+
+
+@pytest.mark.parametrize("arm_id", ARMS)
+def test_osc_terms_equal_separate_functions(case_for, arm_id):
+    """The fused osc_terms gives the separate (MuJoCo-proven) T, J, M, g, Cdq, for every frame
+    with and without an offset, at 100 states: 1e-12 * scale (the same maths, differently shared)."""
+    case = case_for(arm_id)
+    arm = case.arm
+    rng = np.random.default_rng(zlib.crc32(("osc" + arm_id).encode()))
+    worst = Worst(arm_id)
+    states = []
+    for k in range(100):
+        q, dq = case.sample(rng)
+        states.append((q, dq))
+        M, g, c = arm.M(q), arm.g(q), arm.Cdq(q, dq)
+        for f in arm.frames:
+            x = rng.uniform(-0.2, 0.2, 3) if k % 2 else None
+            T, J, Mf, gf, cf = arm.osc_terms(f, q, dq, x=x)
+            # model.h says "T and J of frame/offset"; the generator returns the
+            # frame's own T and applies the offset to J only. Pinned here so a
+            # change is noticed (and model.h's comment made exact with it).
+            worst.add("osc T", T, arm.T(f, q), 1e-12, (k, x))
+            worst.add("osc J", J, arm.J(f, q, x=x), 1e-12, (k, x))
+            worst.add("osc M", Mf, M, 1e-12, (k, x))
+            worst.add("osc g", gf, g, 1e-12, (k, x))
+            worst.add("osc Cdq", cf, c, 1e-12, (k, x))
+    worst.check(states)
