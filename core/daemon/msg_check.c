@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 #include "msg_check.h"
+#include "armctl/la.h"
 #include "armctl/path.h"
 
 /* Status that goes with each reason (msg_check.h table). */
@@ -27,14 +28,6 @@ static int accept(int *reason)
     if (reason)
         *reason = ARMCTL_MSG_OK;
     return ARMCTL_OK;
-}
-
-static int all_finite(const double *x, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
 }
 
 static int all_bool(const int8_t *b, int n)
@@ -81,8 +74,8 @@ int armctl_msg_check_state(const armlcm_state_t *m, int ndof, int *reason)
         return reject(reason, ARMCTL_MSG_INVALID);
     if (!joint_count_ok(m->n, ndof))
         return reject(reason, ARMCTL_MSG_JOINT_COUNT);
-    if (!all_finite(m->q, m->n) || !all_finite(m->dq, m->n) ||
-        (m->has_tau && !all_finite(m->tau, m->n)))
+    if (!armctl_la_all_finite(m->q, m->n) || !armctl_la_all_finite(m->dq, m->n) ||
+        (m->has_tau && !armctl_la_all_finite(m->tau, m->n)))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     return accept(reason);
 }
@@ -93,7 +86,7 @@ int armctl_msg_check_command(const armlcm_command_t *m, int ndof, int *reason)
         return reject(reason, ARMCTL_MSG_INVALID);
     if (!joint_count_ok(m->n, ndof))
         return reject(reason, ARMCTL_MSG_JOINT_COUNT);
-    if (m->mode == ARMLCM_COMMAND_T_MODE_TORQUE && !all_finite(m->tau, m->n))
+    if (m->mode == ARMLCM_COMMAND_T_MODE_TORQUE && !armctl_la_all_finite(m->tau, m->n))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     return accept(reason);
 }
@@ -122,7 +115,7 @@ static int check_task_common(const int8_t ctrlr_dof[6], int32_t ref_frame, const
         break;
     case ARMLCM_TARGET_T_ORIENT_QUAT:
         for (int k = 0; k < norient; k++)
-            if (!all_finite(quats[k], 4))
+            if (!armctl_la_all_finite(quats[k], 4))
                 return reject(reason, ARMCTL_MSG_NONFINITE);
         for (int k = 0; k < norient; k++)
             if (!quat_ok(quats[k]))
@@ -132,13 +125,13 @@ static int check_task_common(const int8_t ctrlr_dof[6], int32_t ref_frame, const
         if (euler_axes < 0 || euler_axes >= ARMCTL_MSG_NAXES)
             return reject(reason, ARMCTL_MSG_INVALID);
         for (int k = 0; k < norient; k++)
-            if (!all_finite(eulers[k], 3))
+            if (!armctl_la_all_finite(eulers[k], 3))
                 return reject(reason, ARMCTL_MSG_NONFINITE);
         break;
     default:
         return reject(reason, ARMCTL_MSG_INVALID);
     }
-    if (!all_finite(offset, 3))
+    if (!armctl_la_all_finite(offset, 3))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     if (ref_frame < ARMLCM_TARGET_T_FRAME_EE || (nframes > 0 && ref_frame >= nframes))
         return reject(reason, ARMCTL_MSG_RANGE);
@@ -150,7 +143,7 @@ int armctl_msg_check_target(const armlcm_target_t *m, int ndof, int nframes, int
     if (m->kind == ARMLCM_TARGET_T_KIND_JOINT) {
         if (!joint_count_ok(m->n, ndof))
             return reject(reason, ARMCTL_MSG_JOINT_COUNT);
-        if (!all_finite(m->q, m->n) || !all_finite(m->dq, m->n))
+        if (!armctl_la_all_finite(m->q, m->n) || !armctl_la_all_finite(m->dq, m->n))
             return reject(reason, ARMCTL_MSG_NONFINITE);
         return accept(reason);
     }
@@ -166,7 +159,7 @@ int armctl_msg_check_target(const armlcm_target_t *m, int ndof, int nframes, int
         if (rc)
             return rc;
     }
-    if (!all_finite(m->position, 3) || !all_finite(m->velocity, 6))
+    if (!armctl_la_all_finite(m->position, 3) || !armctl_la_all_finite(m->velocity, 6))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     return accept(reason);
 }
@@ -188,8 +181,8 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
                            m->euler_axes, quats, eulers, norient, nframes, reason);
     if (rc)
         return rc;
-    if (!all_finite(m->target_position, 3) ||
-        (!m->start_from_current && !all_finite(m->start_position, 3)))
+    if (!armctl_la_all_finite(m->target_position, 3) ||
+        (!m->start_from_current && !armctl_la_all_finite(m->start_position, 3)))
         return reject(reason, ARMCTL_MSG_NONFINITE);
 
     /* speeds */
@@ -204,7 +197,7 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
     case ARMLCM_PATH_REQUEST_T_POS_LINEAR:
         break;
     case ARMLCM_PATH_REQUEST_T_POS_SIN_CURVE:
-        if (!all_finite(m->sin_cycles, 3))
+        if (!armctl_la_all_finite(m->sin_cycles, 3))
             return reject(reason, ARMCTL_MSG_NONFINITE);
         break;
     case ARMLCM_PATH_REQUEST_T_POS_ELLIPSE:
@@ -217,7 +210,7 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
     case ARMLCM_PATH_REQUEST_T_POS_FROM_POINTS:
         if (m->points_n < 2 || m->points_n > ARMLCM_PATH_REQUEST_T_MAX_POINTS)
             return reject(reason, ARMCTL_MSG_RANGE);
-        if (!all_finite(m->points_t, m->points_n) || !all_finite(&m->points[0][0], 3 * m->points_n))
+        if (!armctl_la_all_finite(m->points_t, m->points_n) || !armctl_la_all_finite(&m->points[0][0], 3 * m->points_n))
             return reject(reason, ARMCTL_MSG_NONFINITE);
         for (int i = 0; i < m->points_n; i++)
             if (m->points_t[i] < 0 || m->points_t[i] > 1 || (i > 0 && !(m->points_t[i] > m->points_t[i - 1])))
@@ -309,7 +302,7 @@ int armctl_msg_check_gains(const armlcm_gains_t *m, int ndof, int *reason)
         return reject(reason, ARMCTL_MSG_JOINT_COUNT);
     if (!all_bool(m->rest_mask, m->n))
         return reject(reason, ARMCTL_MSG_INVALID);
-    if (!all_finite(scalars, nscalars) || !all_finite(m->rest_q, m->n))
+    if (!armctl_la_all_finite(scalars, nscalars) || !armctl_la_all_finite(m->rest_q, m->n))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     for (int i = 0; i < nscalars; i++)
         if (scalars[i] < 0)
@@ -357,7 +350,7 @@ int armctl_msg_check_status(const armlcm_status_t *m, int *reason)
         m->last_reject_channel < ARMLCM_STATUS_T_CHANNEL_NONE ||
         m->last_reject_channel > ARMLCM_STATUS_T_CHANNEL_CONTROL)
         return reject(reason, ARMCTL_MSG_INVALID);
-    if (!all_finite(stats, (int)(sizeof stats / sizeof stats[0])))
+    if (!armctl_la_all_finite(stats, (int)(sizeof stats / sizeof stats[0])))
         return reject(reason, ARMCTL_MSG_NONFINITE);
     return accept(reason);
 }

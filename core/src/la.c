@@ -25,8 +25,9 @@ static int bad_size(int n)
     return n < 1 || n > NMAX;
 }
 
-static int all_finite(const double *a, int len)
+int armctl_la_all_finite(const double a[], int len)
 {
+    assert(a || len == 0);
     for (int i = 0; i < len; i++)
         if (!isfinite(a[i]))
             return 0;
@@ -179,7 +180,7 @@ int armctl_la_chol(const double A[], int n, double L[])
     if (bad_size(n))
         return ARMCTL_ESIZE;
     for (int i = 0; i < n; i++) /* only the lower triangle is input */
-        if (!all_finite(A + (size_t)i * n, i + 1))
+        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
             return ARMCTL_ENONFINITE;
     /* Row-by-row Cholesky-Crout: each L_ij overwrites only A_ij, read just
      * before, so L may alias A. */
@@ -221,7 +222,7 @@ int armctl_la_chol_solve(const double L[], int n, const double B[], int k, doubl
     assert(L && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!all_finite(B, n * k))
+    if (!armctl_la_all_finite(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++)
         if (L[(size_t)i * n + i] == 0.0 || !isfinite(L[(size_t)i * n + i]))
@@ -264,7 +265,7 @@ int armctl_la_ldl(const double A[], int n, double L[], double d[])
     if (bad_size(n))
         return ARMCTL_ESIZE;
     for (int i = 0; i < n; i++)
-        if (!all_finite(A + (size_t)i * n, i + 1))
+        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
             return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++) {
         double *li = L + (size_t)i * n;
@@ -298,7 +299,7 @@ int armctl_la_ldl_solve(const double L[], const double d[], int n, const double 
     assert(L && d && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!all_finite(B, n * k))
+    if (!armctl_la_all_finite(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++)
         if (d[i] == 0.0 || !isfinite(d[i]))
@@ -327,7 +328,7 @@ int armctl_la_lu(const double A[], int n, double LU[], int piv[], int *sign)
     assert(A && LU && piv && sign);
     if (bad_size(n))
         return ARMCTL_ESIZE;
-    if (!all_finite(A, n * n))
+    if (!armctl_la_all_finite(A, n * n))
         return ARMCTL_ENONFINITE;
     double amax = 0.0;
     for (int i = 0; i < n * n; i++)
@@ -376,7 +377,7 @@ int armctl_la_lu_solve(const double LU[], const int piv[], int n, const double B
     assert(LU && piv && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!all_finite(B, n * k))
+    if (!armctl_la_all_finite(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++) {
         assert(piv[i] >= 0 && piv[i] < n);
@@ -536,7 +537,7 @@ int armctl_la_svd(const double A[], int m, int n, double U[], double s[], double
     assert(A && U && s && V);
     if (bad_size(m) || bad_size(n))
         return ARMCTL_ESIZE;
-    if (!all_finite(A, m * n))
+    if (!armctl_la_all_finite(A, m * n))
         return ARMCTL_ENONFINITE;
     /* Scale by a power of two (exact) so squared column norms cannot overflow
      * or underflow; undone on s at the end. */

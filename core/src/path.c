@@ -23,6 +23,7 @@
  * Trade-off: a row costs a bisection and a slerp (no precomputed rows), in
  * exchange for sampling at any t and memory of 4 doubles per shape sample. */
 #include "armctl/path.h"
+#include "armctl/la.h"
 #include "armctl/rot.h"
 
 #include <assert.h>
@@ -31,14 +32,6 @@
 #include <string.h>
 
 #define PATH_PI 3.14159265358979323846
-
-static int finite_n(const double *x, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
-}
 
 static double norm3(const double v[3])
 {
@@ -136,11 +129,11 @@ void armctl_path_request_default(armctl_path_request *r)
 static int read_orient(const armctl_path *p, int kind, const double in[4], double q[4])
 {
     if (kind == ARMCTL_PATH_ORIENT_EULER) {
-        if (!finite_n(in, 3))
+        if (!armctl_la_all_finite(in, 3))
             return ARMCTL_ENONFINITE;
         return armctl_rot_euler_to_quat(in, p->axes, q) < 0 ? ARMCTL_EINVAL : ARMCTL_OK;
     }
-    if (!finite_n(in, 4))
+    if (!armctl_la_all_finite(in, 4))
         return ARMCTL_ENONFINITE;
     double nq = sqrt(in[0] * in[0] + in[1] * in[1] + in[2] * in[2] + in[3] * in[3]);
     if (fabs(nq - 1.0) > 1e-6)
@@ -216,9 +209,9 @@ static int plan(armctl_path *p, const armctl_path_request *req)
     p->err_arg = NULL;
 
     /* ---- validate ---- */
-    if (!finite_n(req->start_position, 3))
+    if (!armctl_la_all_finite(req->start_position, 3))
         return fail(p, "start_position", ARMCTL_ENONFINITE);
-    if (!finite_n(req->target_position, 3))
+    if (!armctl_la_all_finite(req->target_position, 3))
         return fail(p, "target_position", ARMCTL_ENONFINITE);
     if (!isfinite(req->max_velocity))
         return fail(p, "max_velocity", ARMCTL_ENONFINITE);

@@ -13,6 +13,7 @@
  * and the reachable cruise speed exactly; the discrete ramp
  * (armctl_path_vel_ramp) reproduces abr_control's sampling. */
 #include "armctl/path.h"
+#include "armctl/la.h"
 
 #include <assert.h>
 #include <math.h>
@@ -21,14 +22,6 @@
 /* M_PI is not C99; spelled out to full precision. */
 #define PATH_PI 3.14159265358979323846
 #define PATH_SQRT2 1.41421356237309504880
-
-static int all_finite(const double *x, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
-}
 
 static void pos_clear(armctl_path_pos_profile *p, int kind, int n_sample_points)
 {
@@ -101,7 +94,7 @@ static int pos_finish(armctl_path_pos_profile *p, const char *shape_arg)
     }
     pos_eval(p, 0.0, a);
     pos_eval(p, 1.0, b);
-    if (!all_finite(a, 3) || !all_finite(b, 3)) {
+    if (!armctl_la_all_finite(a, 3) || !armctl_la_all_finite(b, 3)) {
         p->err_arg = shape_arg;
         return ARMCTL_ENONFINITE;
     }
@@ -143,7 +136,7 @@ int armctl_path_pos_sin(armctl_path_pos_profile *p, const char *axes,
         }
         p->sin_on[i] = 1;
     }
-    if (!all_finite(cycles, 3)) {
+    if (!armctl_la_all_finite(cycles, 3)) {
         p->err_arg = "cycles";
         return ARMCTL_ENONFINITE;
     }
@@ -185,11 +178,11 @@ int armctl_path_pos_points(armctl_path_pos_profile *p, const double times[],
         p->err_arg = "y";
         return ARMCTL_EINVAL;
     }
-    if (!all_finite(times, m)) {
+    if (!armctl_la_all_finite(times, m)) {
         p->err_arg = "x";
         return ARMCTL_ENONFINITE;
     }
-    if (!all_finite(points, 3 * m)) {
+    if (!armctl_la_all_finite(points, 3 * m)) {
         p->err_arg = "y";
         return ARMCTL_ENONFINITE;
     }
@@ -230,7 +223,7 @@ int armctl_path_pos_step(const armctl_path_pos_profile *p, double t, double out[
     if (t < 0.0 || t > 1.0)
         return ARMCTL_EINVAL;
     pos_eval(p, t, out);
-    return all_finite(out, 3) ? ARMCTL_OK : ARMCTL_ENONFINITE;
+    return armctl_la_all_finite(out, 3) ? ARMCTL_OK : ARMCTL_ENONFINITE;
 }
 
 /* ---- velocity profiles --------------------------------------------------- */

@@ -10,6 +10,7 @@
  * result is only a best fit for non-orthonormal input. Euler -> quaternion
  * returns w >= 0 (transformations.py may return -q, the same rotation). */
 #include "armctl/rot.h"
+#include "armctl/la.h"
 
 #include <assert.h>
 #include <float.h>
@@ -42,14 +43,6 @@ static const rot_axes AXES[ARMCTL_ROT_NAXES] = {
 
 /* Cyclic successor of an axis, indexed by axis + parity (or - parity + 1). */
 static const int NEXT_AXIS[4] = {1, 2, 0, 1};
-
-static int finite_n(const double *v, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
-}
 
 static int is_unit(const double q[4])
 {
@@ -84,7 +77,7 @@ void armctl_rot_quat_conj(const double q[4], double out[4])
 int armctl_rot_quat_normalize(const double q[4], double out[4])
 {
     assert(q && out);
-    if (!finite_n(q, 4))
+    if (!armctl_la_all_finite(q, 4))
         return ARMCTL_ENONFINITE;
     /* hypot-style scaling keeps tiny and huge quaternions from under/overflowing */
     double m = 0.0;
@@ -129,7 +122,7 @@ void armctl_rot_quat_to_mat(const double q[4], double R[9])
 int armctl_rot_mat_to_quat(const double R[9], double q[4])
 {
     assert(R && q);
-    if (!finite_n(R, 9))
+    if (!armctl_la_all_finite(R, 9))
         return ARMCTL_ENONFINITE;
     const double tr = R[0] + R[4] + R[8];
     double t[4];
@@ -189,7 +182,7 @@ int armctl_rot_euler_to_mat(const double e[3], int axes, double R[9])
     assert(e && R);
     if (axes < 0 || axes >= ARMCTL_ROT_NAXES)
         return ARMCTL_EINVAL;
-    if (!finite_n(e, 3))
+    if (!armctl_la_all_finite(e, 3))
         return ARMCTL_ENONFINITE;
     const rot_axes *a = &AXES[axes];
     int i, j, k;
@@ -225,7 +218,7 @@ int armctl_rot_mat_to_euler(const double R[9], int axes, double e[3])
     assert(R && e);
     if (axes < 0 || axes >= ARMCTL_ROT_NAXES)
         return ARMCTL_EINVAL;
-    if (!finite_n(R, 9))
+    if (!armctl_la_all_finite(R, 9))
         return ARMCTL_ENONFINITE;
     const rot_axes *a = &AXES[axes];
     int i, j, k;
@@ -271,7 +264,7 @@ int armctl_rot_euler_to_quat(const double e[3], int axes, double q[4])
     assert(e && q);
     if (axes < 0 || axes >= ARMCTL_ROT_NAXES)
         return ARMCTL_EINVAL;
-    if (!finite_n(e, 3))
+    if (!armctl_la_all_finite(e, 3))
         return ARMCTL_ENONFINITE;
     const rot_axes *a = &AXES[axes];
     /* quaternion component indices (1..3) of the three axes */
@@ -389,7 +382,7 @@ double armctl_rot_quat_angle(const double q0[4], const double q1[4])
 int armctl_rot_quat_from_axis_angle(const double axis[3], double angle, double q[4])
 {
     assert(axis && q);
-    if (!finite_n(axis, 3) || !isfinite(angle))
+    if (!armctl_la_all_finite(axis, 3) || !isfinite(angle))
         return ARMCTL_ENONFINITE;
     const double n = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
     if (n == 0.0) {
@@ -407,7 +400,7 @@ int armctl_rot_quat_from_axis_angle(const double axis[3], double angle, double q
 int armctl_rot_quat_from_rotvec(const double v[3], double q[4])
 {
     assert(v && q);
-    if (!finite_n(v, 3))
+    if (!armctl_la_all_finite(v, 3))
         return ARMCTL_ENONFINITE;
     const double t2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     const double t = sqrt(t2);

@@ -122,6 +122,11 @@ static void test_products(void **state)
     assert_true(isnan(armctl_la_norm(nanv, 2)) && isnan(armctl_la_norm(nanv, 1)));
     assert_true(armctl_la_norm(infv, 2) == INFINITY);
     assert_true(armctl_la_norm(big, 0) == 0.0);
+    assert_true(armctl_la_all_finite(big, 2) && armctl_la_all_finite(nanv + 1, 1));
+    assert_false(armctl_la_all_finite(nanv, 2) || armctl_la_all_finite(infv, 2));
+    assert_true(armctl_la_all_finite(infv, 1) && armctl_la_all_finite(nanv, 0));
+    const double huge[1] = {1.7976931348623157e308};   /* DBL_MAX is finite */
+    assert_true(armctl_la_all_finite(huge, 1));
     double S[4] = {1, 2, 4, 1};
     armctl_la_symmetrize(2, S);
     assert_true(S[1] == 3 && S[2] == 3);

@@ -50,6 +50,9 @@ void armctl_la_symmetrize(int n, double A[] /* n x n */);
 double armctl_la_dot(const double a[], const double b[], int len);
 /* Euclidean norm of a len-vector (scaled: no overflow for huge entries). */
 double armctl_la_norm(const double a[], int len);
+/* 1 if every one of the len entries is finite (no NaN, no Inf), else 0; 1 for len 0.
+ * The one input check every module's ARMCTL_ENONFINITE rests on. */
+int armctl_la_all_finite(const double a[], int len);
 
 /* ---- symmetric positive definite: Cholesky ---- */
 
