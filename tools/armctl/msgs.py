@@ -21,6 +21,7 @@ import struct
 import sys
 
 from ._lib import REPO, build_dir
+from .transformations import AXES
 
 TYPE_NAMES = ("state_t", "command_t", "target_t", "path_request_t",
               "gains_t", "control_t", "status_t")
@@ -54,10 +55,9 @@ status_t = armlcm.status_t
 TYPES = {name: getattr(armlcm, name) for name in TYPE_NAMES}
 
 # Euler axis code ids used in target_t / path_request_t (table in target_t.lcm):
-# the order of Gohlke's _AXES2TUPLE, id = 12*frame + 4*firstaxis + 2*parity + repetition.
-EULER_AXES = ("sxyz", "sxyx", "sxzy", "sxzx", "syzx", "syzy", "syxz", "syxy",
-              "szxy", "szxz", "szyx", "szyz", "rzyx", "rxyx", "ryzx", "rxzx",
-              "rxzy", "ryzy", "rzxy", "ryxy", "ryxz", "rzxz", "rxyz", "rzyz")
+# the order of Gohlke's _AXES2TUPLE, id = 12*frame + 4*firstaxis + 2*parity + repetition,
+# which is also the C core's id order (armctl_rot_axes_name), so one table serves both.
+EULER_AXES = AXES
 
 
 def axes_id(code):
