@@ -33,29 +33,51 @@ SHIPPED = SHIPPED + tuple(sorted(p.stem for p in (REPO / "sim" / "models").glob(
 RANDOM_SEEDS = tuple(range(7))
 
 
+_FAST_CC = {}
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _armctl_cache(tmp_path_factory):
-    """Isolate armctl.arms.load's generated-code cache for the whole session.
-
-    Arms that are not prebuilt by make (the random ones) are compiled into
-    that cache. gcc -O2 needs 13-40 s for a random 8-joint arm's ~1 MB of
-    straight-line C on this machine, -O0 a few seconds, so the session compiles them
-    through a `cc ... -O0` wrapper (the last -O wins). The shipped arms still
-    come from make's -O2 build when it is current. Set ARMCTL_TEST_CC_OPT
-    (e.g. -O2) to test with another level.
-    """
-    saved = {k: os.environ.get(k) for k in ("ARMCTL_CACHE", "CC")}
+    """Isolate armctl.arms.load's generated-code cache for the whole session."""
+    saved = os.environ.get("ARMCTL_CACHE")
     os.environ["ARMCTL_CACHE"] = str(tmp_path_factory.mktemp("armctl_cache"))
+    # `cc ... -O0` wrapper for the arms Case loads (see fast_cc)
     wrap = tmp_path_factory.mktemp("cc") / "cc-test"
-    wrap.write_text('#!/bin/sh\nexec %s "$@" %s\n' % (saved["CC"] or "cc", os.environ.get("ARMCTL_TEST_CC_OPT", "-O0")))
+    wrap.write_text('#!/bin/sh\nexec %s "$@" %s\n' % (os.environ.get("CC") or "cc",
+                                                      os.environ.get("ARMCTL_TEST_CC_OPT", "-O0")))
     wrap.chmod(0o755)
-    os.environ["CC"] = str(wrap)
+    _FAST_CC["path"] = str(wrap)
     yield
-    for k, v in saved.items():
-        if v is None:
-            os.environ.pop(k, None)
+    _FAST_CC.clear()
+    if saved is None:
+        os.environ.pop("ARMCTL_CACHE", None)
+    else:
+        os.environ["ARMCTL_CACHE"] = saved
+
+
+class fast_cc:
+    """Context: arms compiled into the cache meanwhile use `cc ... -O0`.
+
+    Arms that make has not prebuilt (the random ones) are compiled on first
+    load. gcc -O2 needs 13-40 s for a random 8-joint arm's ~1 MB of
+    straight-line C on this machine, -O0 a few seconds; the last -O on the
+    command line wins. The shipped arms still come from make's -O2 build when
+    it is current. ARMCTL_TEST_CC_OPT (e.g. -O2) picks another level. Only
+    these proofs' loads use it, so other tests' compiles are untouched.
+    """
+
+    def __enter__(self):
+        self.saved = os.environ.get("CC")
+        if "path" in _FAST_CC:
+            os.environ["CC"] = _FAST_CC["path"]
+        return self
+
+    def __exit__(self, *exc):
+        if self.saved is None:
+            os.environ.pop("CC", None)
         else:
-            os.environ[k] = v
+            os.environ["CC"] = self.saved
+        return False
 
 
 @pytest.fixture(scope="session")
@@ -209,7 +231,8 @@ class Case:
         import mj22
         from armctl import arms
         self.path = pathlib.Path(path)
-        self.arm = arms.load(str(self.path))
+        with fast_cc():
+            self.arm = arms.load(str(self.path))
         self.mj = mjm = mj22.Model(str(self.path))
         ee = mjm.id("site", getattr(self.arm, "ee_site", None) or "EE")
         ee_body = int(mjm.field("site_bodyid")[ee, 0])
