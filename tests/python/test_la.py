@@ -230,3 +230,27 @@ def test_errors_nonfinite_and_size():
         la.pinv(np.ones((3, 17)))
     with pytest.raises(ValueError, match="ARMCTL_ESIZE"):
         la.svd(np.ones((17, 2)))
+
+
+def test_errors_name_the_argument():
+    """ValueError messages start with the argument at fault."""
+    with pytest.raises(ValueError, match=r"^b: ARMCTL_ENONFINITE"):
+        la.cholesky_solve(np.eye(3), [1.0, np.inf, 0.0])
+    with pytest.raises(ValueError, match=r"^b: ARMCTL_ENONFINITE"):
+        la.lu_solve(np.eye(2), [np.nan, 0.0])
+    with pytest.raises(ValueError, match=r"^A: ARMCTL_ENONFINITE"):
+        la.lu_solve([[1.0, np.nan], [0.0, 1.0]], [1.0, 0.0])
+    with pytest.raises(ValueError, match=r"^A: ARMCTL_ESINGULAR"):
+        la.cholesky_solve(-np.eye(2), [1.0, 0.0])
+    with pytest.raises(ValueError, match=r"^b: shape \(3,\) does not match"):
+        la.ldl_solve(np.eye(2), [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"^rcond: ARMCTL_EINVAL"):
+        la.pinv(np.eye(2), rcond=-1.0)
+    with pytest.raises(ValueError, match=r"^rcond: ARMCTL_EINVAL"):
+        la.pinv(np.eye(2), rcond=np.nan)
+    with pytest.raises(ValueError, match=r"^A: expected a square matrix"):
+        la.inv(np.ones((2, 3)))
+    with pytest.raises(ValueError, match=r"^A: expected a 2-D matrix"):
+        la.svd(np.ones(3))
+    with pytest.raises(ValueError, match=r"^A: must be numbers"):
+        la.det([["a", "b"], ["c", "d"]])

@@ -275,3 +275,30 @@ def test_unit_vector():
     np.testing.assert_allclose(tf.unit_vector(v[0]), v[0] / np.linalg.norm(v[0]), rtol=1e-15)
     np.testing.assert_allclose(tf.unit_vector(v, axis=1),
                                v / np.linalg.norm(v, axis=1, keepdims=True), rtol=1e-15)
+
+
+def test_errors_name_the_argument():
+    """ValueError messages start with the argument at fault."""
+    q = [1.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"^axes: unknown code 'rxxy': ARMCTL_EINVAL"):
+        tf.euler_matrix(0, 0, 0, 'rxxy')
+    with pytest.raises(ValueError, match=r"^axes: must be an axis code string"):
+        tf.quaternion_from_euler(0, 0, 0, axes=(0, 1, 0, 0))
+    with pytest.raises(ValueError, match=r"^fraction: ARMCTL_EINVAL"):
+        tf.quaternion_slerp(q, q, 1.5)
+    with pytest.raises(ValueError, match=r"^fraction: ARMCTL_ENONFINITE"):
+        tf.quaternion_slerp(q, q, float('nan'))
+    with pytest.raises(ValueError, match=r"^quat1: ARMCTL_EINVAL"):
+        tf.quaternion_slerp(q, [0, 0, 0, 0], 0.5)
+    with pytest.raises(ValueError, match=r"^quat0: ARMCTL_ENONFINITE"):
+        tf.quaternion_slerp([float('inf'), 0, 0, 0], q, 0.5)
+    with pytest.raises(ValueError, match=r"^quaternion0: expected shape \(4,\), got \(3,\)"):
+        tf.quaternion_multiply(q, [1, 0, 0])
+    with pytest.raises(ValueError, match=r"^matrix: expected a 3x3 or 4x4 matrix"):
+        tf.quaternion_from_matrix(np.eye(2))
+    with pytest.raises(ValueError, match=r"^quaternion: ARMCTL_EINVAL"):
+        tf.euler_from_quaternion([0, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"^angle, axis: ARMCTL_EINVAL"):
+        tf.quaternion_about_axis(0.3, [0, 0, 0])
+    with pytest.raises(ValueError, match=r"^ai, aj, ak: ARMCTL_ENONFINITE"):
+        tf.euler_matrix(float('nan'), 0, 0, 'rxyz')

@@ -2,7 +2,8 @@
 
 Thin ctypes bindings over libarmctl.so: every function copies its inputs to
 contiguous float64, calls the C routine once and raises ValueError naming
-the armctl status (e.g. "ARMCTL_ESINGULAR: ...") when the C returns one.
+the argument and the armctl status (e.g. "A: ARMCTL_ESINGULAR: ...") when
+the C returns one.
 The maths is in core/src/la.c; nothing here reimplements it. Shapes above
 ARMCTL_NMAX = 16 are rejected by the C with ARMCTL_ESIZE.
 """
@@ -13,7 +14,8 @@ import numpy as np
 from armctl import _lib
 
 NMAX = 16
-_ESINGULAR = -3  # ARMCTL_ESINGULAR (core/include/armctl/status.h)
+_EINVAL = -1  # ARMCTL_EINVAL (core/include/armctl/status.h)
+_ESINGULAR = -3  # ARMCTL_ESINGULAR
 _P = ctypes.POINTER(ctypes.c_double)
 _I = ctypes.c_int
 _D = ctypes.c_double
@@ -21,7 +23,8 @@ _protos_done = set()
 
 
 def check_status(rc, what):
-    """Raise ValueError naming the armctl status if rc < 0; return rc otherwise."""
+    """Raise ValueError "what: ARMCTL_...: ..." if rc < 0 (what: the argument at
+    fault); return rc otherwise."""
     if rc < 0:
         lib = _lib.lib()
         lib.armctl_strerror.restype = ctypes.c_char_p
@@ -41,11 +44,15 @@ def cfunc(name, argtypes, restype=_I):
     return f
 
 
-def arr(x, shape=None):
-    """x as a C-contiguous float64 array (a copy the C may read), optionally reshaped-checked."""
-    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+def arr(x, shape=None, name="argument"):
+    """x as a C-contiguous float64 array (a copy the C may read), optionally
+    shape-checked; ValueErrors name the argument."""
+    try:
+        a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be numbers, got {x!r}") from None
     if shape is not None and a.shape != shape:
-        raise ValueError(f"expected shape {shape}, got {a.shape}")
+        raise ValueError(f"{name}: expected shape {shape}, got {a.shape}")
     return a
 
 
@@ -54,28 +61,27 @@ def ptr(a):
     return a.ctypes.data_as(_P)
 
 
-def _mat(A):
-    A = arr(A)
+def _mat(A, name="A"):
+    A = arr(A, name=name)
     if A.ndim != 2:
-        raise ValueError(f"expected a 2-D matrix, got shape {A.shape}")
+        raise ValueError(f"{name}: expected a 2-D matrix, got shape {A.shape}")
     return A
 
 
-def _square(A):
-    A = _mat(A)
+def _square(A, name="A"):
+    A = _mat(A, name)
     if A.shape[0] != A.shape[1]:
-        raise ValueError(f"expected a square matrix, got shape {A.shape}")
+        raise ValueError(f"{name}: expected a square matrix, got shape {A.shape}")
     return A
 
 
 def _rhs(b, n):
     """b as (n, k) plus whether it was a vector."""
-    b = arr(b)
+    b = arr(b, name="b")
     vec = b.ndim == 1
-    B = b.reshape(n, 1) if vec else b
-    if B.ndim != 2 or B.shape[0] != n:
-        raise ValueError(f"right-hand side shape {b.shape} does not match n={n}")
-    return np.ascontiguousarray(B), vec
+    if b.ndim not in (1, 2) or b.shape[0] != n:
+        raise ValueError(f"b: shape {b.shape} does not match A's n={n}")
+    return np.ascontiguousarray(b.reshape(n, 1) if vec else b), vec
 
 
 def svd(A):
@@ -88,7 +94,7 @@ def svd(A):
     s = np.zeros(p)
     V = np.zeros((n, p))
     f = cfunc("armctl_la_svd", [_P, _I, _I, _P, _P, _P])
-    check_status(f(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "svd")
+    check_status(f(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "A")
     return U, s, V.T.copy()
 
 
@@ -98,8 +104,10 @@ def pinv(A, rcond=1e-15):
     A = _mat(A)
     m, n = A.shape
     X = np.zeros((n, m))
+    rcond = float(rcond)
     f = cfunc("armctl_la_pinv", [_P, _I, _I, _D, _P])
-    check_status(f(ptr(A), m, n, float(rcond), ptr(X)), "pinv")
+    rc = f(ptr(A), m, n, rcond, ptr(X))
+    check_status(rc, "rcond" if rc == _EINVAL else "A")  # EINVAL: rcond < 0 or NaN
     return X
 
 
@@ -110,7 +118,7 @@ def cholesky(A):
     n = A.shape[0]
     L = np.zeros((n, n))
     f = cfunc("armctl_la_chol", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(L)), "cholesky")
+    check_status(f(ptr(A), n, ptr(L)), "A")
     return L
 
 
@@ -124,8 +132,8 @@ def cholesky_solve(A, b):
     X = np.zeros((n, k))
     fc = cfunc("armctl_la_chol", [_P, _I, _P])
     fs = cfunc("armctl_la_chol_solve", [_P, _I, _P, _I, _P])
-    check_status(fc(ptr(A), n, ptr(L)), "cholesky_solve")
-    check_status(fs(ptr(L), n, ptr(B), k, ptr(X)), "cholesky_solve")
+    check_status(fc(ptr(A), n, ptr(L)), "A")
+    check_status(fs(ptr(L), n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -135,7 +143,7 @@ def inv_spd(A):
     n = A.shape[0]
     X = np.zeros((n, n))
     f = cfunc("armctl_la_inv_spd", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(X)), "inv_spd")
+    check_status(f(ptr(A), n, ptr(X)), "A")
     return X
 
 
@@ -147,7 +155,7 @@ def ldl(A):
     L = np.zeros((n, n))
     d = np.zeros(n)
     f = cfunc("armctl_la_ldl", [_P, _I, _P, _P])
-    check_status(f(ptr(A), n, ptr(L), ptr(d)), "ldl")
+    check_status(f(ptr(A), n, ptr(L), ptr(d)), "A")
     return L, d
 
 
@@ -159,7 +167,7 @@ def ldl_solve(A, b):
     k = B.shape[1]
     X = np.zeros((n, k))
     f = cfunc("armctl_la_ldl_solve", [_P, _P, _I, _P, _I, _P])
-    check_status(f(ptr(L), ptr(d), n, ptr(B), k, ptr(X)), "ldl_solve")
+    check_status(f(ptr(L), ptr(d), n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -174,7 +182,7 @@ def lu(A):
     f = cfunc("armctl_la_lu", [_P, _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I)])
     rc = f(ptr(A), n, ptr(LU), piv, ctypes.byref(sign))
     if rc != _ESINGULAR:
-        check_status(rc, "lu")
+        check_status(rc, "A")
     L = np.tril(LU, -1) + np.eye(n)
     U = np.triu(LU)
     # piv[i] = original row placed in row i: (P^T A)[i] = A[piv[i]]
@@ -196,8 +204,8 @@ def lu_solve(A, b):
     X = np.zeros((n, k))
     fl = cfunc("armctl_la_lu", [_P, _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I)])
     fs = cfunc("armctl_la_lu_solve", [_P, ctypes.POINTER(_I), _I, _P, _I, _P])
-    check_status(fl(ptr(A), n, ptr(LU), piv, ctypes.byref(sign)), "lu_solve")
-    check_status(fs(ptr(LU), piv, n, ptr(B), k, ptr(X)), "lu_solve")
+    check_status(fl(ptr(A), n, ptr(LU), piv, ctypes.byref(sign)), "A")
+    check_status(fs(ptr(LU), piv, n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -210,7 +218,7 @@ def det(A):
     n = A.shape[0]
     out = ctypes.c_double(0.0)
     f = cfunc("armctl_la_det", [_P, _I, ctypes.POINTER(_D)])
-    check_status(f(ptr(A), n, ctypes.byref(out)), "det")
+    check_status(f(ptr(A), n, ctypes.byref(out)), "A")
     return out.value
 
 
@@ -220,5 +228,5 @@ def inv(A):
     n = A.shape[0]
     X = np.zeros((n, n))
     f = cfunc("armctl_la_inv", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(X)), "inv")
+    check_status(f(ptr(A), n, ptr(X)), "A")
     return X

@@ -5,7 +5,7 @@ quaternions are [w, x, y, z] with the Hamilton product; Euler axis codes are
 the 24 strings 'sxyz' ... 'rzyz' ('rxyz' = Rx Ry Rz, 'sxyz' = Rz Ry Rx);
 matrices returned by euler_matrix / quaternion_matrix are 4x4 homogeneous,
 as in transformations.py. Errors from the C (NaN input, unknown axis code,
-zero quaternion) raise ValueError naming the armctl status.
+zero quaternion) raise ValueError naming the argument and the armctl status.
 
 Differences from transformations.py, on purpose:
   * quaternion_from_matrix uses Shepperd's method on the 3x3 part (the C
@@ -35,15 +35,15 @@ AXES = ('sxyz', 'sxyx', 'sxzy', 'sxzx', 'syzx', 'syzy', 'syxz', 'syxy',
 
 def _axes_id(axes):
     if not isinstance(axes, str):
-        raise ValueError(f"axes must be an axis code string such as 'rxyz', got {axes!r}")
+        raise ValueError(f"axes: must be an axis code string such as 'rxyz', got {axes!r}")
     f = cfunc("armctl_rot_axes_from_string", [ctypes.c_char_p])
-    return check_status(f(axes.encode()), f"unknown axes {axes!r}")
+    return check_status(f(axes.encode()), f"axes: unknown code {axes!r}")
 
 
 def _mat3(matrix):
-    M = arr(matrix)
+    M = arr(matrix, name="matrix")
     if M.shape not in ((3, 3), (4, 4)):
-        raise ValueError(f"expected a 3x3 or 4x4 matrix, got shape {M.shape}")
+        raise ValueError(f"matrix: expected a 3x3 or 4x4 matrix, got shape {M.shape}")
     return np.ascontiguousarray(M[:3, :3])
 
 
@@ -55,8 +55,8 @@ def _hom(R):
 
 def quaternion_multiply(quaternion1, quaternion0):
     """Hamilton product quaternion1 (x) quaternion0, so R(q1 (x) q0) = R(q1) R(q0)."""
-    a = arr(quaternion1, (4,))
-    b = arr(quaternion0, (4,))
+    a = arr(quaternion1, (4,), "quaternion1")
+    b = arr(quaternion0, (4,), "quaternion0")
     out = np.zeros(4)
     cfunc("armctl_rot_quat_mul", [_P, _P, _P], None)(ptr(a), ptr(b), ptr(out))
     return out
@@ -64,7 +64,7 @@ def quaternion_multiply(quaternion1, quaternion0):
 
 def quaternion_conjugate(quaternion):
     """[w, -x, -y, -z]."""
-    q = arr(quaternion, (4,))
+    q = arr(quaternion, (4,), "quaternion")
     out = np.zeros(4)
     cfunc("armctl_rot_quat_conj", [_P, _P], None)(ptr(q), ptr(out))
     return out
@@ -72,13 +72,13 @@ def quaternion_conjugate(quaternion):
 
 def quaternion_inverse(quaternion):
     """Inverse conj(q) / |q|^2 (equals the conjugate for a unit quaternion)."""
-    q = arr(quaternion, (4,))
+    q = arr(quaternion, (4,), "quaternion")
     return quaternion_conjugate(q) / np.dot(q, q)
 
 
 def quaternion_matrix(quaternion):
     """4x4 homogeneous rotation matrix of a quaternion (normalised first; zero gives I)."""
-    q = arr(quaternion, (4,))
+    q = arr(quaternion, (4,), "quaternion")
     R = np.zeros(9)
     cfunc("armctl_rot_quat_to_mat", [_P, _P], None)(ptr(q), ptr(R))
     return _hom(R.reshape(3, 3))
@@ -90,17 +90,17 @@ def quaternion_from_matrix(matrix, isprecise=False):
     R = _mat3(matrix)
     q = np.zeros(4)
     check_status(cfunc("armctl_rot_mat_to_quat", [_P, _P])(ptr(R), ptr(q)),
-                 "quaternion_from_matrix")
+                 "matrix")
     return q
 
 
 def euler_matrix(ai, aj, ak, axes='sxyz'):
     """4x4 homogeneous rotation matrix of Euler angles (rad) under an axis code."""
     a = _axes_id(axes)
-    e = arr([ai, aj, ak])
+    e = arr([ai, aj, ak], name="ai, aj, ak")
     R = np.zeros(9)
     check_status(cfunc("armctl_rot_euler_to_mat", [_P, _I, _P])(ptr(e), a, ptr(R)),
-                 "euler_matrix")
+                 "ai, aj, ak")
     return _hom(R.reshape(3, 3))
 
 
@@ -110,75 +110,78 @@ def euler_from_matrix(matrix, axes='sxyz'):
     R = _mat3(matrix)
     e = np.zeros(3)
     check_status(cfunc("armctl_rot_mat_to_euler", [_P, _I, _P])(ptr(R), a, ptr(e)),
-                 "euler_from_matrix")
+                 "matrix")
     return float(e[0]), float(e[1]), float(e[2])
 
 
 def quaternion_from_euler(ai, aj, ak, axes='sxyz'):
     """Quaternion [w, x, y, z] (w >= 0) of Euler angles (rad) under an axis code."""
     a = _axes_id(axes)
-    e = arr([ai, aj, ak])
+    e = arr([ai, aj, ak], name="ai, aj, ak")
     q = np.zeros(4)
     check_status(cfunc("armctl_rot_euler_to_quat", [_P, _I, _P])(ptr(e), a, ptr(q)),
-                 "quaternion_from_euler")
+                 "ai, aj, ak")
     return q
 
 
 def euler_from_quaternion(quaternion, axes='sxyz'):
     """Euler angles (ai, aj, ak) in rad of a quaternion under an axis code."""
     a = _axes_id(axes)
-    q = arr(quaternion, (4,))
+    q = arr(quaternion, (4,), "quaternion")
     e = np.zeros(3)
     check_status(cfunc("armctl_rot_quat_to_euler", [_P, _I, _P])(ptr(q), a, ptr(e)),
-                 "euler_from_quaternion")
+                 "quaternion")
     return float(e[0]), float(e[1]), float(e[2])
 
 
 def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
     """Spherical linear interpolation along the shorter arc; fraction in [0, 1]."""
     if spin != 0 or not shortestpath:
-        raise ValueError("quaternion_slerp: only spin=0, shortestpath=True are supported")
-    a = arr(quat0, (4,))
-    b = arr(quat1, (4,))
+        raise ValueError("spin, shortestpath: only spin=0, shortestpath=True are supported")
+    a = arr(quat0, (4,), "quat0")
+    b = arr(quat1, (4,), "quat1")
     out = np.zeros(4)
-    check_status(cfunc("armctl_rot_slerp", [_P, _P, _D, _P])(ptr(a), ptr(b), float(fraction),
-                                                            ptr(out)),
-                 "quaternion_slerp")
+    fraction = float(fraction)
+    rc = cfunc("armctl_rot_slerp", [_P, _P, _D, _P])(ptr(a), ptr(b), fraction, ptr(out))
+    # EINVAL/ENONFINITE come from the fraction unless a quaternion is zero or not finite
+    bad_q = [n for n, q in (("quat0", a), ("quat1", b))
+             if not np.all(np.isfinite(q)) or not q.any()]
+    check_status(rc, bad_q[0] if bad_q else "fraction")
     return out
 
 
 def quaternion_about_axis(angle, axis):
     """Quaternion of a rotation by `angle` rad about `axis` (normalised)."""
-    v = arr(axis, (3,))
+    v = arr(axis, (3,), "axis")
     q = np.zeros(4)
     check_status(cfunc("armctl_rot_quat_from_axis_angle", [_P, _D, _P])(ptr(v), float(angle),
                                                                         ptr(q)),
-                 "quaternion_about_axis")
+                 "angle, axis")
     return q
 
 
 def quaternion_from_rotvec(rotvec):
     """Quaternion of a rotation vector (axis * angle, rad); exact near zero."""
-    v = arr(rotvec, (3,))
+    v = arr(rotvec, (3,), "rotvec")
     q = np.zeros(4)
     check_status(cfunc("armctl_rot_quat_from_rotvec", [_P, _P])(ptr(v), ptr(q)),
-                 "quaternion_from_rotvec")
+                 "rotvec")
     return q
 
 
 def quaternion_to_rotvec(quaternion):
     """Rotation vector (axis * angle, angle in [0, pi]) of a quaternion."""
-    q = arr(quaternion, (4,))
+    q = arr(quaternion, (4,), "quaternion")
     v = np.zeros(3)
     check_status(cfunc("armctl_rot_quat_to_rotvec", [_P, _P])(ptr(q), ptr(v)),
-                 "quaternion_to_rotvec")
+                 "quaternion")
     return v
 
 
 def quaternion_angle(quat0, quat1):
     """Angle (rad, in [0, pi]) of the rotation taking quat0 to quat1."""
-    a = arr(quat0, (4,))
-    b = arr(quat1, (4,))
+    a = arr(quat0, (4,), "quat0")
+    b = arr(quat1, (4,), "quat1")
     return float(cfunc("armctl_rot_quat_angle", [_P, _P], _D)(ptr(a), ptr(b)))
 
 
