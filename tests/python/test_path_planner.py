@@ -378,6 +378,9 @@ def test_bad_input_named():
         pp.Linear(n_sample_points=1)
     with pytest.raises(ValueError, match=r"^n_sample_points: "):
         pp.Ellipse(n_sample_points=0)
+    for bad in (2**32 + 10, 2.5, float("nan"), None, "10", True):
+        with pytest.raises(ValueError, match=r"^n_sample_points: "):
+            pp.Linear(n_sample_points=bad)
     with pytest.raises(ValueError, match=r"^acceleration: "):
         vp.Gaussian(acceleration=0)
     with pytest.raises(ValueError, match=r"^acceleration: "):

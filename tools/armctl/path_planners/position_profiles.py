@@ -16,9 +16,16 @@ class PosProf:
     """Base: owns the C armctl_path_pos_profile block."""
 
     def __init__(self, n_sample_points):
-        if isinstance(n_sample_points, bool) or int(n_sample_points) != n_sample_points:
+        try:
+            n = int(n_sample_points)
+            ok = not isinstance(n_sample_points, bool) and n == n_sample_points
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
             raise ValueError(f"n_sample_points: must be an integer, got {n_sample_points!r}")
-        self.n_sample_points = int(n_sample_points)
+        if n > 2**31 - 1:   # a C int: ctypes would silently keep only the low 32 bits
+            raise ValueError(f"n_sample_points: {n} does not fit a C int")
+        self.n_sample_points = n
         L = _cpath.lib()
         self._c = _cpath.block(L.armctl_path_pos_profile_sizeof())
 
