@@ -2,8 +2,8 @@
 
 Runs the demo binary (build tree: $ARMCTL_BUILD) on sim/models/demo_vertical2.xml
 and checks, against independent values:
-  * the hand-written g(q) equals MuJoCo's qfrc_bias at dq = 0 for random q
-    (relative error <= 1e-12, via the demo_gcheck program);
+  * the g(q) codegen generates from the same XML equals MuJoCo's qfrc_bias
+    at dq = 0 for random q (relative error <= 1e-12, via demo_gcheck);
   * the controlled run converges (final joint error <= 1e-3 rad, the demo's
     stated tolerance), torques stay within the actuator limits;
   * without gravity compensation the arm visibly falls (zero torque: EE drops
