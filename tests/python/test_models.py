@@ -208,8 +208,9 @@ def test_onejoint():
                                    atol=1e-15)
         # hold torque m g l_c cos q (qfrc_bias at dq = 0)
         assert m.qfrc_bias()[0] == pytest.approx(1.0 * 9.81 * 0.25 * np.cos(q), abs=1e-13)
-        # M = I_yy(COM) + m l_c^2
-        assert m.fullM()[0, 0] == pytest.approx(0.020989583333333333 + 0.0625, abs=1e-15)
+        # M = I_yy(COM) + m l_c^2, I_yy of the stated solid cylinder (m 1 kg, r 0.025, l 0.5 m)
+        i_yy = 1.0 * (3 * 0.025 ** 2 + 0.5 ** 2) / 12
+        assert m.fullM()[0, 0] == pytest.approx(i_yy + 1.0 * 0.25 ** 2, abs=1e-15)
 
 
 @pytest.mark.parametrize("arm,L,com,I", [
