@@ -35,10 +35,11 @@ def num(v):
     return se.RealDouble(v)
 
 
-def snapf(x):
-    """Round values within 1e-15 of 0 or +-1 to exactly that (constant frames)."""
+def snapf(x, tol=1e-14):
+    """Round constants within `tol` of 0 or +-1 to exactly that, so that e.g. a
+    90-degree rotation's 6e-17 entries fold away (an error far below MuJoCo's own)."""
     for v in (0.0, 1.0, -1.0):
-        if abs(x - v) < 1e-15:
+        if abs(x - v) < tol:
             return v
     return x
 
@@ -54,8 +55,11 @@ class Program:
         self.defs = []          # [(symbol, expr)]
         self.index = {}         # symbol -> position in defs
         self.memo = {}          # expr -> symbol
+        self.trig = {}          # s_k symbol -> c_k symbol
 
     def let(self, e):
+        if self.trig and isinstance(e, se.Add):
+            e = self.pythagoras(e)
         if e.is_Number:
             return num(float(e))
         if e.is_Symbol:
@@ -69,6 +73,20 @@ class Program:
             self.defs.append((s, e))
             self.memo[e] = s
         return s
+
+    def pythagoras(self, e):
+        """Replace s_k^2 by 1 - c_k^2 inside a small sum, expanded, when that
+        cancels terms (c^2 + s^2 = 1 is invisible to plain term collection)."""
+        subs = {}
+        for a in e.args:
+            for f in (a.args if isinstance(a, se.Mul) else (a,)):
+                if isinstance(f, se.Pow) and f.args[1] == 2 and f.args[0] in self.trig:
+                    c = self.trig[f.args[0]]
+                    subs[f] = 1 - c * c
+        if not subs:
+            return e
+        e2 = se.expand(e.subs(subs))
+        return e2 if len(e2.args) < len(e.args) or e2.is_Number or e2.is_Symbol else e
 
     def named(self, name, e):
         """A temporary with a fixed name (trig inputs), never inlined."""
@@ -128,11 +146,11 @@ class VOps:
 
 
 def nmat(R):
-    return [[num(x) for x in row] for row in R]
+    return [[num(snapf(x)) for x in row] for row in R]
 
 
 def nvec(v):
-    return [num(x) for x in v]
+    return [num(snapf(x)) for x in v]
 
 
 def _rot(axis, c, s):
@@ -175,6 +193,7 @@ class Model:
                     ang = self.q[k] - num(j.ref)
                     c = p.named("c%d" % k, se.cos(ang))
                     s = p.named("s%d" % k, se.sin(ang))
+                    p.trig[s] = c
                     R = V.mm(R, _rot(j.axis, c, s))
                     pw = V.sub(a, V.mv(R, nvec(j.pos)))
                 else:
@@ -290,7 +309,7 @@ class Model:
             pb.append(pw.copy())
 
         def cst(M):
-            return [[num(snapf(x)) for x in row] for row in np.asarray(M).tolist()]
+            return nmat(np.asarray(M).tolist())
 
         P, r = [], []
         for k, jt in enumerate(arm.joints):
@@ -299,7 +318,7 @@ class Model:
             Ck = Qp.T @ Q[k]
             tk = Qp.T @ (o[k] - op)
             Cs = cst(Ck)
-            ts = [num(snapf(x)) for x in tk]
+            ts = nvec(tk.tolist())
             if jt.kind == "hinge":
                 c = p.named("c%d" % k, se.cos(self.q[k] - num(jt.ref)))
                 sn = p.named("s%d" % k, se.sin(self.q[k] - num(jt.ref)))
@@ -327,7 +346,7 @@ class Model:
             if m_ == 0.0:
                 Ilink.append(None)
             else:
-                Ilink.append((num(m_), [num(snapf(x)) for x in h_], cst(I_)))
+                Ilink.append((num(m_), nvec(h_.tolist()), cst(I_)))
         S = [((nvec(j.axis), nvec((0, 0, 0))) if j.kind == "hinge" else (nvec((0, 0, 0)), nvec(j.axis)))
              for j in arm.joints]
 
