@@ -8,7 +8,9 @@
  * decodes and uses exactly `len` bytes (else SIZE). They return ARMCTL_OK or
  * ARMCTL_EDECODE, storing the armctl_msg_reason in *reason if not NULL.
  * Values are not validated here: call armctl_msg_check_<type>() next.
- * Decoding writes only *out, allocates nothing (all arrays are fixed-size;
+ * On failure *out may be partly written (lcm-gen decodes field by field), so
+ * decode into scratch and copy over the live message only once both the
+ * decode and the check pass. Decoding writes only *out, allocates nothing (all arrays are fixed-size;
  * proven in tests/unit/test_lcm_types.c) and keeps no state of its own
  * (lcm-gen caches each type's hash in a static on first use). */
 #ifndef ARMCTL_MSG_DECODE_H
