@@ -139,6 +139,17 @@ def snap(x):
 _ACTUATOR_TAGS = ("general", "motor", "position", "velocity", "intvelocity", "damper",
                   "cylinder", "muscle", "adhesion")
 _BODY_CHILDREN = ("body", "joint", "freejoint", "geom", "site", "inertial", "camera", "light")
+_ORIENT = {"quat", "axisangle", "xyaxes", "zaxis", "euler"}
+# MuJoCo 2.2's attributes of the elements codegen reads (it rejects anything else).
+_ATTRS = {
+    "body": {"name", "childclass", "pos", "mocap", "user"} | _ORIENT,
+    "joint": {"name", "class", "type", "group", "pos", "axis", "springdamper", "limited", "solreflimit",
+              "solimplimit", "solreffriction", "solimpfriction", "stiffness", "range", "margin", "ref",
+              "springref", "armature", "damping", "frictionloss", "user"},
+    "freejoint": {"name", "group"},
+    "inertial": {"pos", "mass", "diaginertia", "fullinertia"} | _ORIENT,
+    "site": {"name", "class", "type", "group", "pos", "material", "size", "fromto", "rgba", "user"} | _ORIENT,
+}
 
 
 class _Reader:
@@ -204,6 +215,14 @@ class _Reader:
             self.fail(el, f"attribute {key}=\"{attrs[key]}\" needs {n} numbers")
         return v
 
+    def check_attrs(self, el):
+        allowed = _ATTRS.get(el.tag)
+        if allowed is None:
+            return
+        for k in el.attrib:
+            if k not in allowed:
+                self.fail(el, f"unknown attribute \"{k}\" (MuJoCo 2.2 rejects it too)")
+
     def _read_default(self, d, parent, top=False):
         name = d.get("class", "main" if top else None)
         if name is None:
@@ -212,6 +231,7 @@ class _Reader:
         for ch in d:
             if ch.tag == "default":
                 continue
+            self.check_attrs(ch)
             if ch.tag in _ACTUATOR_TAGS:
                 tags.setdefault("actuator", {}).update(ch.attrib)
             else:
@@ -328,6 +348,10 @@ def parse(text, source, ee="EE", name=None):
 
     def walk(el, cls, parent):
         nid = len(nodes)
+        for ch in el.iter():
+            if ch.tag != "body" or ch is el:
+                r.check_attrs(ch)
+        r.check_attrs(el) if el.tag == "body" else None
         node = {"el": el, "cls": cls, "parent": parent, "id": nid, "children": [], "joints": [],
                 "sites": []}
         nodes.append(node)
@@ -377,6 +401,13 @@ def parse(text, source, ee="EE", name=None):
             if ch.tag not in _BODY_CHILDREN:
                 r.fail(ch, f"element <{ch.tag}> inside body \"{body_name(n)}\" is not supported")
 
+    def triangle(iel, d):
+        if d[0] + d[1] < d[2] or d[0] + d[2] < d[1] or d[1] + d[2] < d[0]:
+            r.fail(iel, f"inertia {d[0]:g} {d[1]:g} {d[2]:g} violates the triangle inequality A + B >= C "
+                   "(MuJoCo 2.2 rejects it)")
+        if min(d) < 0:
+            r.fail(iel, "negative inertia")
+
     def inertial_of(n, moving):
         """(Inertial or None, full tensor about COM in body frame) of one body's own inertia."""
         el = n["el"]
@@ -407,11 +438,15 @@ def parse(text, source, ee="EE", name=None):
         if "fullinertia" in a:
             if "diaginertia" in a:
                 r.fail(iel, "has both diaginertia and fullinertia")
+            if any(k in a for k in _ORIENT):
+                r.fail(iel, "fullinertia with an orientation (quat/euler/...) is rejected by MuJoCo 2.2; "
+                       "give the tensor in body coordinates")
             f = r.floats(iel, "fullinertia", 6, a)
             full = [[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]]
             ev, eq = eig3(full)
             if ev[2] <= 0:
                 r.fail(iel, "fullinertia is not positive definite")
+            triangle(iel, ev)
             # Dynamics use the tensor MuJoCo itself integrates: its principal
             # moments in its principal frame. mju_eig3 stops once a Jacobi rotation
             # is below ~1.4e-6 rad, so this differs from `full` by up to ~1e-7
@@ -424,6 +459,7 @@ def parse(text, source, ee="EE", name=None):
         if "diaginertia" not in a:
             r.fail(iel, "needs diaginertia or fullinertia")
         dg = r.floats(iel, "diaginertia", 3, a)
+        triangle(iel, dg)
         Rq = quat2mat(q)
         D = [[dg[0], 0, 0], [0, dg[1], 0], [0, 0, dg[2]]]
         return Inertial(mass, pos, q, dg), matmul(matmul(Rq, D), transpose(Rq))
@@ -446,6 +482,8 @@ def parse(text, source, ee="EE", name=None):
             jn = a.get("joint") or a.get("jointinparent")
             if jn is None:
                 continue
+            if jn not in jname_to_node:
+                r.fail(el, f"actuator on unknown joint \"{jn}\"")
             lim = float("inf")
             if "forcerange" in a and _is_true(a.get("forcelimited"), True, r.autolimits):
                 fr = r.floats(el, "forcerange", 2, a)
