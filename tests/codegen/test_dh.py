@@ -18,18 +18,11 @@ import pytest
 import mj22
 import urdf_dh_util as U
 from codegen import convert, dh, sources
+from urdf_dh_util import load_mj
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 UR5E = REPO / "sim" / "models" / "ur5e.dh.toml"
 NQ = 20   # random states per arm
-
-
-def load_mj(tmp_path, text, name="model.xml"):
-    p = tmp_path / name
-    p.write_text(text)
-    m = mj22.Model(str(p))
-    assert m.warnings == ""
-    return m, p
 
 
 def check_against_mujoco(table, m, rng, n_states=NQ):
@@ -49,16 +42,12 @@ def check_against_mujoco(table, m, rng, n_states=NQ):
             np.testing.assert_allclose(m.xmat(nm), T[:3, :3], rtol=0, atol=1e-12)
         np.testing.assert_allclose(m.site_xpos("EE"), Tee[:3, 3], rtol=0, atol=1e-12)
         np.testing.assert_allclose(m.site_xmat("EE"), Tee[:3, :3], rtol=0, atol=1e-12)
-        M = U.mass_matrix(Ts, bodies, joints, dofs_of, n)
-        Mmj = m.fullM()
-        np.testing.assert_allclose(Mmj, M, rtol=0, atol=1e-12 * np.abs(M).max())
-        g = U.gravity(Ts, bodies, joints, dofs_of, n, gvec)
-        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
+        U.assert_dynamics_match(m, Ts, bodies, joints, dofs_of, n, gvec)
 
 
 def test_ur5e_table_matches_dh_formulas_in_mujoco(tmp_path):
     table = tomllib.loads(UR5E.read_text())
-    m, _ = load_mj(tmp_path, sources.to_mjcf(UR5E))
+    m = load_mj(tmp_path, sources.to_mjcf(UR5E))
     check_against_mujoco(table, m, np.random.default_rng(1))
 
 
@@ -75,7 +64,7 @@ def test_ur5e_published_numbers():
 
 
 def test_ur5e_limits_rest_and_actuators(tmp_path):
-    m, _ = load_mj(tmp_path, sources.to_mjcf(UR5E))
+    m = load_mj(tmp_path, sources.to_mjcf(UR5E))
     t = tomllib.loads(UR5E.read_text())
     for r in t["link"]:
         assert m.jnt_limited(r["joint"])
@@ -103,7 +92,7 @@ def test_random_dh_matches_formulas_in_mujoco(tmp_path, convention, seed):
     p.write_text(text)
     mjcf = sources.to_mjcf(p)
     assert mjcf == sources.to_mjcf(p)   # deterministic
-    m, _ = load_mj(tmp_path, mjcf)
+    m = load_mj(tmp_path, mjcf)
     check_against_mujoco(table, m, np.random.default_rng(seed), n_states=8)
     # prismatic rows become slide joints
     jt = m.field("jnt_type").ravel()
@@ -144,7 +133,7 @@ def test_shipped_arm_as_dh_table_matches_shipped_mjcf(tmp_path, arm):
     EE pose, link frames (where they coincide), M, g and C dq, torque limits."""
     p = tmp_path / ("%s.dh.toml" % arm)
     p.write_text(SHIPPED_AS_DH[arm])
-    a, _ = load_mj(tmp_path, sources.to_mjcf(p))
+    a = load_mj(tmp_path, sources.to_mjcf(p))
     b = mj22.Model(str(REPO / "sim" / "models" / ("%s.xml" % arm)))
     assert a.nv == b.nv
     rng = np.random.default_rng(3)
@@ -173,7 +162,7 @@ def test_standard_dh_joint_acts_about_parent_z(tmp_path):
     p.write_text('convention = "standard"\n[[link]]\na = 0.5\nalpha = 1.5707963267948966\n'
                  'd = 0.25\ntheta = 0.0\nmass = 1.0\ncom = [0.0, 0.0, 0.0]\n'
                  'inertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n')
-    m, _ = load_mj(tmp_path, sources.to_mjcf(p))
+    m = load_mj(tmp_path, sources.to_mjcf(p))
     for q in (0.0, 0.7, -2.0):
         m.forward([q])
         np.testing.assert_allclose(m.xpos("link1"), [0.5 * np.cos(q), 0.5 * np.sin(q), 0.25], atol=1e-15)

@@ -19,19 +19,12 @@ import pytest
 import mj22
 import urdf_dh_util as U
 from codegen import sources, urdf
+from urdf_dh_util import load_mj
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 UR5E_URDF = REPO / "sim" / "models" / "ur5e.urdf"
 UR5E_DH = REPO / "sim" / "models" / "ur5e.dh.toml"
 NQ = 20
-
-
-def load_mj(tmp_path, text, name="model.xml"):
-    p = tmp_path / name
-    p.write_text(text)
-    m = mj22.Model(str(p))
-    assert m.warnings == ""
-    return m
 
 
 def check_against_mujoco(urdf_text, m, rng, gvec=(0, 0, -9.81), n_states=NQ):
@@ -60,10 +53,7 @@ def check_against_mujoco(urdf_text, m, rng, gvec=(0, 0, -9.81), n_states=NQ):
         for (z, o, _), k in zip(joints, mov):
             np.testing.assert_allclose(m.xaxis(chain[k]["joint"]), z, rtol=0, atol=1e-12)
             np.testing.assert_allclose(m.xanchor(chain[k]["joint"]), o, rtol=0, atol=1e-12)
-        M = U.mass_matrix(Ts, bodies, joints, dofs_of, n)
-        np.testing.assert_allclose(m.fullM(), M, rtol=0, atol=1e-12 * np.abs(M).max())
-        g = U.gravity(Ts, bodies, joints, dofs_of, n, gvec)
-        np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
+        U.assert_dynamics_match(m, Ts, bodies, joints, dofs_of, n, gvec)
     return chain
 
 

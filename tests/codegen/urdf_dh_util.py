@@ -12,6 +12,8 @@ source formats' own definitions so that a converter bug cannot cancel out.
 - `mass_matrix(...)`, `gravity(...)`: M = sum_k m_k Jv_k^T Jv_k + Jw_k^T (R I R^T) Jw_k
   with geometric COM Jacobians, and g = -sum_k m_k Jv_k^T gvec.
 - `random_urdf(seed)`, `random_dh(seed)`: seeded random arms in each format.
+- `load_mj(...)`, `assert_dynamics_match(...)`: the two steps both test files
+  take on the MuJoCo side (load without warnings; M and g against the above).
 """
 import math
 import xml.etree.ElementTree as ET
@@ -224,6 +226,26 @@ def gravity(frames, bodies, joints, dofs_of, n, gvec):
         if m:
             g -= m * com_jacobian(T, com, joints, dofs, n)[:3].T @ np.asarray(gvec)
     return g
+
+
+# ---------------------------------------------------------------- MuJoCo side
+def load_mj(tmp_path, text, name="model.xml"):
+    """Write MJCF text to tmp_path/name and load it in MuJoCo 2.2 (no warnings allowed)."""
+    import mj22   # tests/python's ctypes helper (on sys.path via tests/codegen/conftest.py)
+    p = tmp_path / name
+    p.write_text(text)
+    m = mj22.Model(str(p))
+    assert m.warnings == ""
+    return m
+
+
+def assert_dynamics_match(m, frames, bodies, joints, dofs_of, n, gvec):
+    """MuJoCo's M (mj_fullM) and qfrc_bias (at the last forward, dq = 0) equal the
+    COM-Jacobian M and g above to 1e-12 relative to their largest entry."""
+    M = mass_matrix(frames, bodies, joints, dofs_of, n)
+    np.testing.assert_allclose(m.fullM(), M, rtol=0, atol=1e-12 * np.abs(M).max())
+    g = gravity(frames, bodies, joints, dofs_of, n, gvec)
+    np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
 
 
 # ---------------------------------------------------------------- random arms
