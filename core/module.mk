@@ -7,7 +7,7 @@
 
 BENCH_LA_BIN := $(BUILD)/tools/bench/bench_la
 
-$(BENCH_LA_BIN): tools/bench/bench_la.c $(BUILD)/libarmctl.a
+$(BENCH_LA_BIN): tools/bench/bench_la.c tools/bench/bench_timing.h $(BUILD)/libarmctl.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -o $@ $< $(BUILD)/libarmctl.a $(MUJOCO_LIBS) -lm
 

@@ -3,10 +3,10 @@
 DEMO_BIN    := $(BUILD)/sim/demo_pd
 DEMO_GCHECK := $(BUILD)/sim/demo_gcheck
 DEMO_ARM     = $(ARMS_DIR)/demo_vertical2/libdemo_vertical2.a   # codegen/module.mk
-DEMO_CFLAGS  = $(CFLAGS) -Isim/demo -Isim/render -I$(ARMS_DIR)/demo_vertical2
+DEMO_CFLAGS  = $(CFLAGS) -Isim/demo -Isim/render -Itools/bench -I$(ARMS_DIR)/demo_vertical2
 # (render objects named directly: this fragment is read before sim/render/module.mk)
 
-$(BUILD)/sim/demo/%.o: sim/demo/%.c $(wildcard sim/demo/*.h) $(wildcard sim/render/*.h) $(wildcard core/include/armctl/*.h) $(DEMO_ARM)
+$(BUILD)/sim/demo/%.o: sim/demo/%.c $(wildcard sim/demo/*.h) $(wildcard sim/render/*.h) tools/bench/bench_timing.h $(wildcard core/include/armctl/*.h) $(DEMO_ARM)
 	@mkdir -p $(@D)
 	$(CC) $(DEMO_CFLAGS) -c $< -o $@
 

@@ -15,29 +15,10 @@
 #include <unistd.h>
 #include <sys/wait.h>
 #include <lcm/lcm.h>
+#include "bench_timing.h"
 #include "msg_check.h"
 #include "msg_decode.h"
 
-static double now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e6 + ts.tv_nsec / 1e3;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* sorts t in place; median and p99 */
-static void stats(double *t, int n, double *med, double *p99)
-{
-    qsort(t, (size_t)n, sizeof *t, cmp_double);
-    *med = t[n / 2];
-    *p99 = t[(int)(0.99 * (n - 1))];
-}
 
 #define REPS 200   /* decodes per timing sample: one decode is well under 1 us */
 #define SAMPLES 2000
@@ -58,18 +39,18 @@ static int bench_decode(void)
         s.q[k] = 0.1 * k;
     len = armlcm_state_t_encode(buf, 0, (int)sizeof buf, &s);
     for (int i = 0; i < SAMPLES; i++) {
-        double t0 = now_us();
+        double t0 = bench_now_us();
         for (int r = 0; r < REPS; r++)
             sink += armlcm_state_t_decode(buf, 0, len, &out);
-        base[i] = (now_us() - t0) / REPS;
-        t0 = now_us();
+        base[i] = (bench_now_us() - t0) / REPS;
+        t0 = bench_now_us();
         for (int r = 0; r < REPS; r++)
             sink += armctl_msg_decode_state(buf, (size_t)len, &out, &reason) +
                     armctl_msg_check_state(&out, 6, &reason);
-        ours[i] = (now_us() - t0) / REPS;
+        ours[i] = (bench_now_us() - t0) / REPS;
     }
-    stats(base, SAMPLES, &m0, &p0);
-    stats(ours, SAMPLES, &m1, &p1);
+    bench_stats(base, SAMPLES, &m0, &p0);
+    bench_stats(ours, SAMPLES, &m1, &p1);
     printf("bench: lcm_state_decode_check median_us=%.4f p99_us=%.4f vs=lcmgen_decode ratio=%.2f\n",
            m1, p1, m0 / m1);
 
@@ -81,18 +62,18 @@ static int bench_decode(void)
     t.ref_frame = -1;
     tlen = armlcm_target_t_encode(buf, 0, (int)sizeof buf, &t);
     for (int i = 0; i < SAMPLES; i++) {
-        double t0 = now_us();
+        double t0 = bench_now_us();
         for (int r = 0; r < REPS; r++)
             sink += armlcm_target_t_decode(buf, 0, tlen, &tout);
-        base[i] = (now_us() - t0) / REPS;
-        t0 = now_us();
+        base[i] = (bench_now_us() - t0) / REPS;
+        t0 = bench_now_us();
         for (int r = 0; r < REPS; r++)
             sink += armctl_msg_decode_target(buf, (size_t)tlen, &tout, &reason) +
                     armctl_msg_check_target(&tout, 6, 0, &reason);
-        ours[i] = (now_us() - t0) / REPS;
+        ours[i] = (bench_now_us() - t0) / REPS;
     }
-    stats(base, SAMPLES, &m0, &p0);
-    stats(ours, SAMPLES, &m1, &p1);
+    bench_stats(base, SAMPLES, &m0, &p0);
+    bench_stats(ours, SAMPLES, &m1, &p1);
     printf("bench: lcm_target_decode_check median_us=%.4f p99_us=%.4f vs=lcmgen_decode ratio=%.2f\n",
            m1, p1, m0 / m1);
     (void)sink;  /* volatile: the decodes cannot be optimised away */
@@ -180,7 +161,7 @@ static int bench_pingpong(int n)
         s.n = 6;
         len = armlcm_state_t_encode(p.out, 0, (int)sizeof p.out, &s);
         p.last_seq = -2;
-        t0 = now_us();
+        t0 = bench_now_us();
         lcm_publish(p.lc, "BENCH_STATE", p.out, (unsigned)len);
         while (p.last_seq != i)
             if (lcm_handle_timeout(p.lc, 100) <= 0)
@@ -190,7 +171,7 @@ static int bench_pingpong(int n)
             continue;
         }
         if (i >= 50)  /* warm-up */
-            rtt[got++] = now_us() - t0;
+            rtt[got++] = bench_now_us() - t0;
     }
     {
         armlcm_state_t s;
@@ -206,7 +187,7 @@ static int bench_pingpong(int n)
         fprintf(stderr, "lcm_bench: only %d round trips\n", got);
         return 1;
     }
-    stats(rtt, got, &med, &p99);
+    bench_stats(rtt, got, &med, &p99);
     printf("bench: lcm_udpm_state_command_rtt median_us=%.1f p99_us=%.1f\n", med, p99);
     fprintf(stderr, "lcm_bench: pingpong %d round trips, %d lost\n", got, lost);
     free(rtt);

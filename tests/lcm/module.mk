@@ -24,9 +24,9 @@ TEST_LIBS_test_lcm_types   = $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)
 # make bench: decode+check cost, and the STATE -> COMMAND round trip over udpm
 # (inside a private network namespace, like every udpm test).
 LCM_BENCH := $(BUILD)/tests/lcm/lcm_bench
-$(LCM_BENCH): tests/lcm/lcm_bench.c $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a
+$(LCM_BENCH): tests/lcm/lcm_bench.c tools/bench/bench_timing.h $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -Icore/daemon -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a $(LCM_LIBS) -lm
+	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -Icore/daemon -Itools/bench -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a $(LCM_LIBS) -lm
 
 .PHONY: bench-lcm
 bench-lcm: $(LCM_BENCH)

@@ -9,7 +9,7 @@ TEST_CFLAGS_test_path += $(ALLOC_COUNT_CFLAGS)
 
 BENCH_PATH_BIN := $(BUILD)/tools/bench/bench_path
 
-$(BENCH_PATH_BIN): tools/bench/bench_path.c $(BUILD)/libarmctl.a
+$(BENCH_PATH_BIN): tools/bench/bench_path.c tools/bench/bench_timing.h $(BUILD)/libarmctl.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -o $@ $< $(BUILD)/libarmctl.a -lm
 

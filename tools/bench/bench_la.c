@@ -24,6 +24,7 @@
 
 #include "armctl/la.h"
 #include "armctl/rot.h"
+#include "bench_timing.h"
 
 #define NIN 64
 #define BATCH_MAX 32
@@ -36,40 +37,25 @@ typedef struct {
     double t[NBATCH]; /* batch times */
 } inputs;
 
-static double now_us(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 typedef void (*bench_fn)(inputs *in, int i);
 
 /* median and p99 (us per call) of NBATCH batches */
 static void run(inputs *in, bench_fn f, double *med, double *p99)
 {
     double *t = in->t;
-    const double w0 = now_us();
+    const double w0 = bench_now_us();
     for (int w = 0; w < 200; w++) /* warm up caches and branch predictors; calibrate */
         f(in, w % NIN);
-    const double per_call = (now_us() - w0) / 200;
+    const double per_call = (bench_now_us() - w0) / 200;
     int batch = (int)(BATCH_US / (per_call > 1e-3 ? per_call : 1e-3));
     batch = batch < 1 ? 1 : (batch > BATCH_MAX ? BATCH_MAX : batch);
     for (int k = 0; k < NBATCH; k++) {
-        const double t0 = now_us();
+        const double t0 = bench_now_us();
         for (int j = 0; j < batch; j++)
             f(in, (k * batch + j) % NIN);
-        t[k] = (now_us() - t0) / batch;
+        t[k] = (bench_now_us() - t0) / batch;
     }
-    qsort(t, NBATCH, sizeof t[0], cmp);
-    *med = t[NBATCH / 2];
-    *p99 = t[NBATCH * 99 / 100];
+    bench_stats(t, NBATCH, med, p99);
 }
 
 static void f_chol6(inputs *in, int i)

@@ -10,28 +10,16 @@
 #include <time.h>
 
 #include "armctl/path.h"
+#include "bench_timing.h"
 
 #define REPS 200
 #define MAXROWS 4000
 
-static double now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static void report(const char *name, double *t, int n)
 {
-    qsort(t, (size_t)n, sizeof *t, cmp);
-    int i99 = (int)(0.99 * (n - 1) + 0.5);
-    printf("bench: %s median_us=%.3f p99_us=%.3f\n", name, t[n / 2], t[i99]);
+    double med, p99;
+    bench_stats(t, n, &med, &p99);
+    printf("bench: %s median_us=%.3f p99_us=%.3f\n", name, med, p99);
 }
 
 int main(void)
@@ -58,12 +46,12 @@ int main(void)
         r.target_orientation[0] = 0.4;
         r.target_orientation[2] = 1.2;
         for (int i = 0; i < REPS; i++) {
-            double t0 = now_us();
+            double t0 = bench_now_us();
             if (armctl_path_generate(&p, &r) || armctl_path_write(&p, rows, MAXROWS)) {
                 fprintf(stderr, "bench_path: plan failed\n");
                 return 1;
             }
-            times[i] = now_us() - t0;
+            times[i] = bench_now_us() - t0;
         }
         report(pass ? "path_c_12d" : "path_c", times, REPS);
         if (!pass)
@@ -76,9 +64,9 @@ int main(void)
     armctl_path_reset(&p);
     double row[12];
     for (int k = 0; k < n; k++) {
-        double t0 = now_us();
+        double t0 = bench_now_us();
         armctl_path_next(&p, row);
-        tick[k] = now_us() - t0;
+        tick[k] = bench_now_us() - t0;
     }
     report("path_c_next_row_12d", tick, n);
     return 0;
