@@ -1,21 +1,27 @@
 """Symbolic recursive algorithms on the IR -> a straight-line program.
 
-The algorithms run once, symbolically, with every model constant folded in:
-forward kinematics with c_i = cos(q_i - ref_i), s_i = sin(q_i - ref_i) as
-inputs; geometric Jacobians of every frame; the composite-rigid-body
-algorithm for M; gravity through subtree first moments for g; recursive
-Newton-Euler (q'' = 0, no gravity) for C(q,dq)dq; the time derivative of the
-Jacobians; and a Christoffel-consistent factorisation of C (body-level
-C_b = I_b J'_b + B(I_b, V_b) J_b with B + B^T = d/dt I_b, summed over
-composite bodies). Everything is in world coordinates, spatial quantities
-about the world origin, so joint motion axes S_j are shared by all bodies.
+The algorithms run once, symbolically, with every model constant folded in,
+on inputs c_i = cos(q_i - ref_i), s_i = sin(q_i - ref_i), dq_i:
+- world frame: forward kinematics in mj_kinematics' order, geometric
+  Jacobians of every frame and their time derivatives (joint axes, anchors
+  and the twists just before each joint);
+- link frames (one per joint, origin at its anchor, so joint axes and
+  inertias are numeric constants and DH-like geometry folds away): the
+  composite-rigid-body algorithm for M, subtree first moments for g,
+  recursive Newton-Euler (q'' = 0, no gravity) for C(q,dq)dq, and the
+  Christoffel-consistent factorisation C = sum_b J_b^T (I_b dJ_b + B(I_b, v_b) J_b)
+  with B = 1/2 [v x* I - I v x + (I v) xbar*], so that B + B^T = dI/dt,
+  C dq = Cdq and dM/dt = C + C^T.
+(World-frame M_world, g_world, Cdq_world are kept as an independent
+cross-check; they are not emitted.)
 
 Trade-off: instead of building whole-matrix expressions and running CSE on
 them (which explodes), every non-trivial intermediate becomes a named
 temporary (`Program.let`, hash-consed, so equal expressions share one
 temporary). Numbers, symbols and number*symbol stay inline, so exact zeros
-and constants still fold through (g of a planar arm is the constant 0).
-Per emitted function, only the temporaries its outputs need are kept.
+and constants still fold through (g of a planar arm is the constant 0), and
+c_k^2 + s_k^2 is folded to 1 inside small sums. Per emitted function, only
+the temporaries its outputs need are kept.
 """
 import symengine as se
 
@@ -276,6 +282,7 @@ class Model:
                            [V.add(acc[2][i], x[2][i]) for i in range(3)])
             self.comp[bi] = acc
 
+        self.with_derivs = with_derivs
         self._mass_matrix()
         self._gravity()
         self._rnea()
@@ -283,9 +290,6 @@ class Model:
         # sparse inertias and axes); the world-frame ones above stay for C and dJ.
         self.M_world, self.g_world, self.Cdq_world = self.M, self.g, self.Cdq
         self._local_dynamics()
-        self.with_derivs = with_derivs
-        if with_derivs:
-            self._coriolis_matrix()
 
     def _local_dynamics(self):
         """M, g, Cdq in link frames: one link per joint, frame right after that joint
@@ -404,6 +408,7 @@ class Model:
         z3 = nvec((0, 0, 0))
         vel, acc2 = (z3, z3), (z3, z3)
         fs = []
+        vels = []
         for k in range(n):
             w, v = vel
             w2 = V.mv(PT(k), w)
@@ -412,6 +417,7 @@ class Model:
             aw2 = V.mv(PT(k), aw)
             av2 = V.mv(PT(k), V.add(av, V.cross(aw, r[k])))
             vel = (V.add(w2, V.scale(S[k][0], self.dq[k])), V.add(v2, V.scale(S[k][1], self.dq[k])))
+            vels.append(vel)
             cr = self.crm(vel, S[k])
             acc2 = (V.add(aw2, V.scale(cr[0], self.dq[k])), V.add(av2, V.scale(cr[1], self.dq[k])))
             if Ilink[k] is None:
@@ -420,6 +426,7 @@ class Model:
             f1 = self.Imul(Ilink[k], acc2)
             f2 = self.crf(vel, self.Imul(Ilink[k], vel))
             fs.append((V.add(f1[0], f2[0]), V.add(f1[1], f2[1])))
+        self.L_P, self.L_r, self.L_S, self.L_I, self.L_v = P, r, S, Ilink, vels
         cq = [ZERO] * n
         F = None
         for k in range(n - 1, -1, -1):
@@ -430,6 +437,55 @@ class Model:
             if F is not None:
                 cq[k] = self.sdot(S[k], F)
         self.M, self.g, self.Cdq = Mm, gg, cq
+        if self.with_derivs:
+            self.C = self._local_coriolis(force_up, PT)
+
+    def _local_coriolis(self, force_up, PT):
+        """Christoffel C in link frames: C_ij = S_i . sum_{k >= max(i,j)} (I_k Sdot_j + B(I_k, v_k) S_j),
+        S_j and Sdot_j = v_j x S_j carried down the chain by motion transforms, the
+        sums carried up by force transforms; B = 1/2 [v x* I - I v x + (I v) xbar*]."""
+        V, p, n = self.V, self.p, self.n
+        P, r, S, Il, vl = self.L_P, self.L_r, self.L_S, self.L_I, self.L_v
+        half = num(0.5)
+        Iv = [None if Il[k] is None else self.Imul(Il[k], vl[k]) for k in range(n)]
+
+        def motion_down(k, m):
+            w, v = m
+            return (V.mv(PT(k), w), V.mv(PT(k), V.add(v, V.cross(w, r[k]))))
+
+        C = [[ZERO] * n for _ in range(n)]
+        for j in range(n):
+            sj, sdj = S[j], self.crm(vl[j], S[j])
+            ys = [None] * n
+            for k in range(j, n):
+                if k > j:
+                    sj, sdj = motion_down(k, sj), motion_down(k, sdj)
+                if Il[k] is None:
+                    continue
+                a = self.Imul(Il[k], sdj)
+                t1 = self.crf(vl[k], self.Imul(Il[k], sj))
+                t2 = self.Imul(Il[k], self.crm(vl[k], sj))
+                t3 = self.crf(sj, Iv[k])
+                ys[k] = tuple([p.let(a[u][i] + half * (t1[u][i] - t2[u][i] + t3[u][i])) for i in range(3)]
+                              for u in range(2))
+            acc = None
+            Y = [None] * n
+            for k in range(n - 1, j - 1, -1):
+                if acc is not None:
+                    acc = force_up(k + 1, acc)
+                if ys[k] is not None:
+                    acc = ys[k] if acc is None else (V.add(acc[0], ys[k][0]), V.add(acc[1], ys[k][1]))
+                Y[k] = acc
+            for i in range(j, n):
+                if Y[i] is not None:
+                    C[i][j] = self.sdot(S[i], Y[i])
+            F = Y[j]
+            if F is None:
+                continue
+            for i in range(j - 1, -1, -1):
+                F = force_up(i + 1, F)
+                C[i][j] = self.sdot(S[i], F)
+        return C
 
     # spatial helpers
     def Imul(self, I, v):
@@ -514,45 +570,6 @@ class Model:
         self.Cdq = [ZERO if Fc[self.jbody[i]] is None else self.sdot(self.S[i], Fc[self.jbody[i]])
                     for i in range(n)]
         del p
-
-    def _coriolis_matrix(self):
-        """C_ij = S_i . (Ic_d Sdot_j + Bc_d S_j), d = the deeper of body(i), body(j);
-        B(I, v) = 1/2 [ v x* I - I v x + (I v) xbar* ], summed over the subtree."""
-        V, p = self.V, self.p
-        n = self.n
-        nb = len(self.arm.bodies)
-        # per body, B_b as a function applied to motion vectors: keep V_b and I_b, apply lazily.
-        # Composite application: sum over bodies b >= d of B(I_b, V_b) m.
-        def Bapply(I, v, mvec):
-            # 1/2 [ v x* (I m) - I (v x m) + (m x* (I v)) ]
-            Im = self.Imul(I, mvec)
-            t1 = self.crf(v, Im)
-            t2 = self.Imul(I, self.crm(v, mvec))
-            t3 = self.crf(mvec, self.Imul(I, v))
-            half = num(0.5)
-            return ([p.let(half * (t1[0][i] - t2[0][i] + t3[0][i])) for i in range(3)],
-                    [p.let(half * (t1[1][i] - t2[1][i] + t3[1][i])) for i in range(3)])
-
-        C = [[ZERO] * n for _ in range(n)]
-        # For column j, Y_j(d) = sum_{b >= d} (I_b Sdot_j + B_b S_j), accumulated from the tip.
-        for j in range(n):
-            acc = None
-            Y = [None] * nb
-            for bi in range(nb - 1, -1, -1):
-                I = self.inert[bi]
-                if I is not None and bi >= self.jbody[j]:
-                    a = self.Imul(I, self.Sdot[j])
-                    b = Bapply(I, self.Vb[bi], self.S[j])
-                    y = (V.add(a[0], b[0]), V.add(a[1], b[1]))
-                    acc = y if acc is None else (V.add(acc[0], y[0]), V.add(acc[1], y[1]))
-                Y[bi] = acc
-            for i in range(n):
-                d = max(self.jbody[i], self.jbody[j])
-                # the deeper joint's composite; if i is the ancestor, sum still starts at body(j) or deeper
-                if Y[d] is None:
-                    continue
-                C[i][j] = self.sdot(self.S[i], Y[d])
-        self.C = C
 
     # ---- per frame: Jacobian of the frame origin and its time derivative
     def jacobian(self, fi):
