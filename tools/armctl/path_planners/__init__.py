@@ -39,11 +39,7 @@ def _vec(x, name, n=(3,)):
     return a
 
 
-def _num(x, name):
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {x!r}") from None
+_num = _cpath.num
 
 
 class PathPlanner:

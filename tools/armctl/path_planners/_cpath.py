@@ -113,6 +113,14 @@ def strerror(rc):
     return lib().armctl_strerror(rc).decode()
 
 
+def num(x, name):
+    """float(x), or a ValueError naming the argument."""
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be a number, got {x!r}") from None
+
+
 def check(rc, arg, default_arg):
     """Raise ValueError naming the bad argument (the C's err_arg, else default_arg)."""
     if rc < 0:

@@ -83,10 +83,7 @@ class Ellipse(PosProf):
 
     def __init__(self, horz_stretch=0.5, plane="xy", n_sample_points=1000):
         super().__init__(n_sample_points)
-        try:
-            b = float(horz_stretch)
-        except (TypeError, ValueError):
-            raise ValueError(f"horz_stretch: must be a number, got {horz_stretch!r}") from None
+        b = _cpath.num(horz_stretch, "horz_stretch")
         if not isinstance(plane, str):
             raise ValueError(f"plane: must be a string such as 'xy', got {plane!r}")
         self.horz_stretch, self.plane = b, plane

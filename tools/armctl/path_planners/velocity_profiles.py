@@ -51,11 +51,7 @@ class VelProf:
         return f(tau) if np.ndim(tau) else float(f(tau))
 
 
-def _num(x, name):
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {x!r}") from None
+_num = _cpath.num
 
 
 class Linear(VelProf):
