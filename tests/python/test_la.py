@@ -67,7 +67,7 @@ def test_svd_graded_relative_accuracy():
     """A = B D with B well conditioned, D spanning 15 decades: every singular value to
     relative 1e-14 against a 60-digit mpmath SVD (an absolute-error method could
     only promise eps * s_max, i.e. nothing for the smallest)."""
-    mp = pytest.importorskip("mpmath")
+    import mpmath as mp   # comes with the pinned sympy: missing must fail, not skip
     mp.mp.dps = 60
     for m, n in ((6, 4), (7, 7), (4, 9)):
         k = min(m, n)

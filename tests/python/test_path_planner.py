@@ -434,7 +434,7 @@ def test_rejected_request_keeps_running_plan():
 
 
 def test_plot_saves_file(tmp_path, monkeypatch):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (a pinned dependency: missing must fail, not skip)
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("DISPLAY", raising=False)
     planner = PathPlanner(pp.Ellipse(), vp.Gaussian())
