@@ -172,19 +172,11 @@ def test_standard_dh_joint_acts_about_parent_z(tmp_path):
 
 # ------------------------------------------------------------------ via the generator
 def _arms():
-    return pytest.importorskip("armctl.arms")
+    import armctl.arms   # a failing import must fail these tests, not skip them
+    return armctl.arms
 
 
-def _same_dynamics(a, b, n, rng, frames, n_states=10):
-    for _ in range(n_states):
-        q = rng.uniform(-np.pi, np.pi, n)
-        dq = rng.normal(0, 2, n)
-        for f in frames:
-            np.testing.assert_allclose(a.T(f, q), b.T(f, q), rtol=0, atol=1e-10)
-            np.testing.assert_allclose(a.J(f, q), b.J(f, q), rtol=0, atol=1e-10)
-        for fn, args in (("M", (q,)), ("g", (q,)), ("Cdq", (q, dq))):
-            ra, rb = getattr(a, fn)(*args), getattr(b, fn)(*args)
-            np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-10 * max(1.0, np.abs(rb).max()))
+_same_dynamics = U.same_dynamics
 
 
 def test_load_dh_equals_load_equivalent_mjcf_ur5e():

@@ -12,8 +12,9 @@ source formats' own definitions so that a converter bug cannot cancel out.
 - `mass_matrix(...)`, `gravity(...)`: M = sum_k m_k Jv_k^T Jv_k + Jw_k^T (R I R^T) Jw_k
   with geometric COM Jacobians, and g = -sum_k m_k Jv_k^T gvec.
 - `random_urdf(seed)`, `random_dh(seed)`: seeded random arms in each format.
-- `load_mj(...)`, `assert_dynamics_match(...)`: the two steps both test files
-  take on the MuJoCo side (load without warnings; M and g against the above).
+- `load_mj(...)`, `assert_dynamics_match(...)`, `same_dynamics(...)`: steps both
+  test files take (load in MuJoCo without warnings; M and g against the above;
+  two generated arms agree).
 """
 import math
 import xml.etree.ElementTree as ET
@@ -246,6 +247,20 @@ def assert_dynamics_match(m, frames, bodies, joints, dofs_of, n, gvec):
     np.testing.assert_allclose(m.fullM(), M, rtol=0, atol=1e-12 * np.abs(M).max())
     g = gravity(frames, bodies, joints, dofs_of, n, gvec)
     np.testing.assert_allclose(m.qfrc_bias(), g, rtol=0, atol=1e-12 * max(1.0, np.abs(g).max()))
+
+
+def same_dynamics(a, b, n, rng, frames, n_states=10):
+    """Two generated arms (armctl.arms objects) agree: T and J of `frames`, M, g and
+    Cdq at random states, to 1e-10 (relative to the largest entry for M, g, Cdq)."""
+    for _ in range(n_states):
+        q = rng.uniform(-np.pi, np.pi, n)
+        dq = rng.normal(0, 2, n)
+        for f in frames:
+            np.testing.assert_allclose(a.T(f, q), b.T(f, q), rtol=0, atol=1e-10)
+            np.testing.assert_allclose(a.J(f, q), b.J(f, q), rtol=0, atol=1e-10)
+        for fn, args in (("M", (q,)), ("g", (q,)), ("Cdq", (q, dq))):
+            ra, rb = getattr(a, fn)(*args), getattr(b, fn)(*args)
+            np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-10 * max(1.0, np.abs(rb).max()))
 
 
 # ---------------------------------------------------------------- random arms
