@@ -19,6 +19,8 @@
 #include <stddef.h>
 #include "msg_check.h"
 
+/* Decode buf[0..len) as one <type>: ARMCTL_OK, or ARMCTL_EDECODE with *reason
+ * ARMCTL_MSG_SIZE / ARMCTL_MSG_FINGERPRINT (reason may be NULL). */
 int armctl_msg_decode_state(const void *buf, size_t len, armlcm_state_t *out, int *reason);
 int armctl_msg_decode_command(const void *buf, size_t len, armlcm_command_t *out, int *reason);
 int armctl_msg_decode_target(const void *buf, size_t len, armlcm_target_t *out, int *reason);
