@@ -12,7 +12,6 @@ import sys
 
 import symengine as se
 
-from .gen import iszero
 
 VERSION = "armctl-codegen 1.0"
 

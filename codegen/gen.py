@@ -569,7 +569,6 @@ class Model:
             Fc[bi] = F
         self.Cdq = [ZERO if Fc[self.jbody[i]] is None else self.sdot(self.S[i], Fc[self.jbody[i]])
                     for i in range(n)]
-        del p
 
     # ---- per frame: Jacobian of the frame origin and its time derivative
     def jacobian(self, fi):

@@ -126,14 +126,6 @@ def eig3(mat):
     return ev, quat
 
 
-def snap(x):
-    """Round values within 1e-15 of 0 or +-1 (e.g. cos 90deg) to exactly that."""
-    for v in (0.0, 1.0, -1.0):
-        if abs(x - v) < 1e-15:
-            return v
-    return x
-
-
 # ---------------------------------------------------------------- the reader
 
 _ACTUATOR_TAGS = ("general", "motor", "position", "velocity", "intvelocity", "damper",
@@ -628,10 +620,8 @@ def parse(text, source, ee="EE", name=None):
                 r.fail(pick, f"qpos has {len(qp)} numbers, the model has nq = {nq}")
             q_rest = [qp[a] for a in jadr]
 
-    names = [b.name for b in bodies] + [j.name for j in joints]
     if len(set(j.name for j in joints)) != len(joints):
         raise ModelError(f"{src}: duplicate joint names in the chain")
-    del names
     model = r.root.get("model", "arm")
     if name is None:
         name = re.sub(r"\W", "_", model)
