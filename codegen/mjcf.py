@@ -629,4 +629,7 @@ def parse(text, source, ee="EE", name=None):
         raise ModelError(f"{src}: arm name \"{name}\" is not a C identifier")
     if not joints:
         raise ModelError(f"{src}: no joints between the world and site \"{ee}\"")
+    if len(joints) > 16:
+        raise ModelError(f"{src}: {len(joints)} joints between the world and site \"{ee}\"; "
+                         "armctl supports at most ARMCTL_NMAX = 16")
     return Arm(name, src, model, bodies, ee, tuple(r.gravity), q_rest)
