@@ -197,3 +197,30 @@ def test_concurrent_loads_share_one_cache_entry(tmp_path):
     assert len(set(outs)) == 1
     entries = [d.name for d in (tmp_path / "cache").iterdir()]
     assert len(entries) == 1 and not entries[0].startswith(".tmp")
+
+
+def _evaluate(model, exprs, q, dq):
+    """Numeric values of symbolic outputs of a gen.Model, by walking its temporaries."""
+    env = {}
+    for i, s in enumerate(model.q):
+        env[s] = float(q[i])
+    for i, s in enumerate(model.dq):
+        env[s] = float(dq[i])
+    for s, e in model.p.defs:
+        env[s] = float(e.subs({x: env[x] for x in e.free_symbols}))
+    return np.array([float(e.subs({x: env[x] for x in e.free_symbols})) for e in exprs])
+
+
+def test_world_and_link_frame_dynamics_agree():
+    """The emitted link-frame M, g, Cdq against gen.py's independent world-frame versions."""
+    from codegen import gen, mjcf, sources
+    arm = mjcf.parse(sources.to_mjcf(BRANCHY), str(BRANCHY))
+    m = gen.Model(arm)
+    n = m.n
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        q, dq = rng.uniform(-1, 1, n), rng.normal(size=n)
+        flat = lambda A: [x for row in A for x in row]  # noqa: E731
+        a = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq), q, dq)
+        b = _evaluate(m, flat(m.M_world) + list(m.g_world) + list(m.Cdq_world), q, dq)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
