@@ -100,17 +100,21 @@ int armctl_rot_quat_normalize(const double q[4], double out[4])
 void armctl_rot_quat_to_mat(const double q[4], double R[9])
 {
     assert(q && R);
-    const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    if (!(n2 > DBL_MIN)) { /* zero (or NaN) quaternion: identity, as Gohlke does for n < eps */
-        for (int i = 0; i < 9; i++)
-            R[i] = (i % 4 == 0) ? 1.0 : 0.0;
-        if (isnan(n2))
+    double u[4] = { q[0], q[1], q[2], q[3] };
+    double n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3];
+    if (!(n2 > DBL_MIN && n2 < DBL_MAX)) {
+        /* |q|^2 under- or overflowed (or q is zero, NaN or Inf): normalise with
+         * scaling first, so a tiny or huge q still gives its rotation */
+        const int rc = armctl_rot_quat_normalize(q, u);
+        if (rc) { /* zero: identity, as Gohlke does for n < eps; NaN/Inf: all NaN */
             for (int i = 0; i < 9; i++)
-                R[i] = NAN;
-        return;
+                R[i] = rc == ARMCTL_EINVAL ? ((i % 4 == 0) ? 1.0 : 0.0) : NAN;
+            return;
+        }
+        n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3];
     }
     const double s = 2.0 / n2; /* folds the normalisation into the products */
-    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double w = u[0], x = u[1], y = u[2], z = u[3];
     const double xx = s * x * x, yy = s * y * y, zz = s * z * z;
     const double xy = s * x * y, xz = s * x * z, yz = s * y * z;
     const double wx = s * w * x, wy = s * w * y, wz = s * w * z;

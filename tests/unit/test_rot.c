@@ -183,6 +183,26 @@ static void test_mat_quat_round_trip(void **state)
         assert_int_equal(armctl_rot_mat_to_quat(R, q2), ARMCTL_OK);
         assert_true(qdist(q, q2) < TOL);
     }
+    /* any scale of q is the same rotation: |q|^2 under/overflowing must not give I */
+    {
+        unsigned long long s2 = 7;
+        double qu[4], qs[4], Ru[9], Rs[9];
+        random_quat(&s2, qu);
+        armctl_rot_quat_to_mat(qu, Ru);
+        const double scales[] = {1e-170, 1e-300, 1e170, 1e300};
+        for (int k = 0; k < 4; k++) {
+            for (int i = 0; i < 4; i++)
+                qs[i] = qu[i] * scales[k];
+            armctl_rot_quat_to_mat(qs, Rs);
+            assert_true(maxdiff(Rs, Ru, 9) < 1e-14);
+        }
+        const double zero[4] = {0, 0, 0, 0}, inf[4] = {1, INFINITY, 0, 0};
+        armctl_rot_quat_to_mat(zero, Rs);
+        assert_true(Rs[0] == 1 && Rs[4] == 1 && Rs[8] == 1 && Rs[1] == 0 && Rs[5] == 0);
+        armctl_rot_quat_to_mat(inf, Rs);
+        for (int i = 0; i < 9; i++)
+            assert_true(isnan(Rs[i]));
+    }
     /* analytic: 90 deg about z */
     const double Rz[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
     double q[4];

@@ -24,7 +24,8 @@ void armctl_rot_quat_mul(const double a[4], const double b[4], double out[4]);
 void armctl_rot_quat_conj(const double q[4], double out[4]);
 /* Normalise q into out; ARMCTL_EINVAL if |q| is zero, ARMCTL_ENONFINITE on NaN/Inf. */
 int armctl_rot_quat_normalize(const double q[4], double out[4]);
-/* Rotation matrix (row-major 3x3) of q; q is normalised on the fly (a zero q gives I). */
+/* Rotation matrix (row-major 3x3) of q; q is normalised on the fly, at any
+ * scale (a zero q gives I, a NaN or Inf entry an all-NaN R). */
 void armctl_rot_quat_to_mat(const double q[4], double R[9]);
 /* Unit quaternion with w >= 0 of a rotation matrix (Shepperd's branch on the
  * largest of trace and diagonal); ARMCTL_ENONFINITE on NaN/Inf. R is not
