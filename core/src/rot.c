@@ -388,7 +388,7 @@ int armctl_rot_quat_from_axis_angle(const double axis[3], double angle, double q
     assert(axis && q);
     if (!armctl_la_all_finite(axis, 3) || !isfinite(angle))
         return ARMCTL_ENONFINITE;
-    const double n = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    const double n = armctl_la_norm(axis, 3); /* scaled: a 1e-200 axis is not zero */
     if (n == 0.0) {
         if (angle != 0.0)
             return ARMCTL_EINVAL;

@@ -346,6 +346,17 @@ static void test_rotvec(void **state)
 {
     (void)state;
     unsigned long long s = 5;
+    { /* the axis length does not matter, however small or large */
+        const double ax[3] = {0.3, -0.2, 0.9}, scales[4] = {1e-200, 1e-170, 1e170, 1e200};
+        double q1[4], qs[4], a[3];
+        assert_int_equal(armctl_rot_quat_from_axis_angle(ax, 0.7, q1), ARMCTL_OK);
+        for (int k = 0; k < 4; k++) {
+            for (int i = 0; i < 3; i++)
+                a[i] = ax[i] * scales[k];
+            assert_int_equal(armctl_rot_quat_from_axis_angle(a, 0.7, qs), ARMCTL_OK);
+            assert_true(maxdiff(q1, qs, 4) < 1e-15);
+        }
+    }
     const double scales[5] = {0.0, 1e-12, 1e-6, 0.5, 3.0};
     for (int k = 0; k < 5; k++)
         for (int t = 0; t < 50; t++) {
