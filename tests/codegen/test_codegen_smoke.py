@@ -104,11 +104,8 @@ def test_fused_and_derivatives_consistent():
 
 
 def test_branchy_against_mujoco():
-    try:
-        import mj22
-        mj = mj22.Model(str(BRANCHY))
-    except Exception as e:  # the shim needs libmujoco + a compiler
-        pytest.skip("mj22 unavailable: %s" % e)
+    import mj22  # MuJoCo 2.2 is a hard dependency of the test suite: no skip
+    mj = mj22.Model(str(BRANCHY))
     arm = arms.load(str(BRANCHY))
     assert arm.joint_names == ["shoulder", "extend", "wrist"]
     np.testing.assert_allclose(arm.tau_max, [20.0, 40.0, np.inf])

@@ -117,9 +117,6 @@ INVALID = [
     ("actuator_unknown_joint", _model().replace("</worldbody>", '</worldbody>\n  <actuator><motor joint="j3"/></actuator>'),
      "j3"),
 ]
-# Accepted by codegen when these tests were written (reported to the codegen
-# owner); strict, so the marker has to go when codegen starts rejecting them.
-CODEGEN_ACCEPTS = {"misspelt_attribute", "triangle_inequality", "fullinertia_with_quat", "actuator_unknown_joint"}
 
 
 def _write(tmp_path, files):
@@ -193,9 +190,7 @@ def test_good_model_is_accepted(tmp_path):
     assert arm.ndof == 2
 
 
-@pytest.mark.parametrize("cid,text,word", [
-    pytest.param(*c, marks=[pytest.mark.xfail(strict=True, reason="codegen accepts this file MuJoCo rejects")]
-                 if c[0] in CODEGEN_ACCEPTS else []) for c in INVALID], ids=[c[0] for c in INVALID])
+@pytest.mark.parametrize("cid,text,word", INVALID, ids=[c[0] for c in INVALID])
 def test_mujoco_rejects_so_codegen_rejects(cid, text, word, tmp_path):
     import mj22
     path = tmp_path / "m.xml"

@@ -382,8 +382,6 @@ def test_ee_link_conflicts_with_explicit_ee(tmp_path):
 
 def test_codegen_cli_accepts_urdf_and_dh(tmp_path):
     """`python -m codegen MODEL.urdf|.dh.toml` goes through to_mjcf (the codegen engineer's CLI)."""
-    if not (REPO / "codegen" / "__main__.py").exists():
-        pytest.skip("codegen CLI not present")
     p = tmp_path / "small.dh.toml"
     p.write_text('convention = "modified"\n[[link]]\na = 0.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\n'
                  'mass = 1.0\ncom = [0.5, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n')

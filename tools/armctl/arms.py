@@ -26,7 +26,6 @@ Differences from abr_control (see codegen/README.md): g HOLDS the arm
 have w >= 0, everything is float64.
 """
 import ctypes
-import math
 import os
 import pathlib
 import shutil
@@ -225,29 +224,8 @@ class Arm:
 
     def quaternion(self, name, q):
         """Orientation of the frame as a unit quaternion [w x y z], w >= 0."""
-        R = np.ascontiguousarray(self.R(name, q))
-        out = np.zeros(4)
-        try:
-            from . import transformations
-            return transformations.quaternion_from_matrix(R)
-        except (ImportError, OSError, AttributeError):
-            pass
-        # Fallback when libarmctl is not built: Shepperd's method, same convention (w >= 0).
-        tr = R[0, 0] + R[1, 1] + R[2, 2]
-        if tr > 0:
-            w = 0.5 * math.sqrt(1 + tr)
-            out[:] = (w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w))
-        elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-            x = 0.5 * math.sqrt(1 + R[0, 0] - R[1, 1] - R[2, 2])
-            out[:] = ((R[2, 1] - R[1, 2]) / (4 * x), x, (R[0, 1] + R[1, 0]) / (4 * x), (R[0, 2] + R[2, 0]) / (4 * x))
-        elif R[1, 1] > R[2, 2]:
-            y = 0.5 * math.sqrt(1 - R[0, 0] + R[1, 1] - R[2, 2])
-            out[:] = ((R[0, 2] - R[2, 0]) / (4 * y), (R[0, 1] + R[1, 0]) / (4 * y), y, (R[1, 2] + R[2, 1]) / (4 * y))
-        else:
-            z = 0.5 * math.sqrt(1 - R[0, 0] - R[1, 1] + R[2, 2])
-            out[:] = ((R[1, 0] - R[0, 1]) / (4 * z), (R[0, 2] + R[2, 0]) / (4 * z), (R[1, 2] + R[2, 1]) / (4 * z), z)
-        out /= np.linalg.norm(out)
-        return -out if out[0] < 0 else out
+        from . import transformations  # the C core's armctl_rot_mat_to_quat: one implementation
+        return transformations.quaternion_from_matrix(np.ascontiguousarray(self.R(name, q)))
 
     def J(self, name, q, x=None):
         """Geometric Jacobian (6 x ndof, rows vx vy vz wx wy wz) of the frame origin or point x."""
