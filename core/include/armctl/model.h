@@ -60,8 +60,9 @@ typedef struct armctl_model {
     void (*C)(const double *q, const double *dq, double *C);
     /* Coriolis/centripetal torque C(q,dq) dq. c: ndof. */
     void (*Cdq)(const double *q, const double *dq, double *c);
-    /* Everything one OSC step needs, shared subexpressions: T (4x4) and J (6 x ndof)
-     * of `frame`/`offset`, M (ndof x ndof), g (ndof), Cdq (ndof). Any output may be NULL.
+    /* Everything one OSC step needs, shared subexpressions: T (4x4) of `frame` itself
+     * (the offset does not move it: the point is at T.[offset; 1]), J (6 x ndof) of the
+     * point `offset`, M (ndof x ndof), g (ndof), Cdq (ndof). Any output may be NULL.
      * Returns 0 or -1 for a bad frame id. */
     int (*osc_terms)(const double *q, const double *dq, int frame, const double *offset,
                      double *T, double *J, double *M, double *g, double *cdq);
