@@ -569,6 +569,15 @@ static void test_check_path_request_profiles(void **state)
     CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
     p.pos_profile = 9;
     assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_EINVAL);
+    /* the check runs on the tick thread: building the profiles allocates nothing */
+    p = good_path();
+    p.pos_profile = ARMLCM_PATH_REQUEST_T_POS_SIN_CURVE;
+    p.sin_axes[1] = 1;
+    p.sin_cycles[0] = p.sin_cycles[1] = p.sin_cycles[2] = 2;
+    alloc_count_reset();
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    assert_int_equal(armctl_msg_path_profiles(&p, &pos, &vel), ARMCTL_OK);
+    assert_int_equal(alloc_count(), 0);
 }
 
 static void test_check_path_request(void **state)
