@@ -30,7 +30,8 @@ def render(model, out_name, ee=None):
     cmd = "python -m codegen.convert %s -o %s" % (model.as_posix(), pathlib.Path(out_name).as_posix())
     if ee is not None:
         cmd += " -e %s" % ee
-    return "<!-- Written by: %s -->\n%s" % (cmd, text)
+    # nor in a path or link name: the file must stay well-formed XML
+    return "<!-- Written by: %s -->\n%s" % (cmd.replace("--", "- -"), text)
 
 
 def main(argv=None):

@@ -11,6 +11,7 @@ import pathlib
 import subprocess
 import sys
 import tomllib
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -293,3 +294,10 @@ def test_convert_cli(tmp_path):
     assert r.returncode == 1
     assert "row 2: missing key 'alpha'" in r.stderr and str(bad) in r.stderr
     assert not (tmp_path / "x.xml").exists()
+    # a "--" in a path must not break the XML comment naming the command: codegen's
+    # MJCF reader (ElementTree) is strict where MuJoCo's is not
+    odd = tmp_path / "my--arm.dh.toml"
+    odd.write_text(UR5E.read_text())
+    text = convert.render(odd, tmp_path / "out--x.xml")
+    ET.fromstring(text)
+    load_mj(tmp_path, text, "odd.xml")
