@@ -32,6 +32,13 @@ def source_key(model_path):
     return h.hexdigest()
 
 
+def default_name(model_path):
+    """The arm name (C prefix) of a model file: its name up to the first dot, as a C identifier."""
+    name = pathlib.Path(model_path).name.split(".")[0]
+    name = "".join(ch if (ch.isalnum() or ch == "_") else "_" for ch in name)
+    return ("arm_" + name) if name[:1].isdigit() else name
+
+
 def compile_shared(c_path, so_path, cc=None):
     """cc -shared -O2 the generated C (warnings are errors)."""
     cc = cc or os.environ.get("CC", "cc")
@@ -46,10 +53,7 @@ def generate(model_path, name=None, out=".", ee="EE", shared=False, progress=Tru
     model_path = str(model_path)
     text = sources.to_mjcf(model_path)
     if name is None:
-        name = pathlib.Path(model_path).name.split(".")[0]
-        name = "".join(ch if (ch.isalnum() or ch == "_") else "_" for ch in name)
-        if name[:1].isdigit():
-            name = "arm_" + name
+        name = default_name(model_path)
     arm = mjcf.parse(text, model_path, ee=ee, name=name)
     sha = hashlib.sha256(pathlib.Path(model_path).read_bytes()).hexdigest()
     if key is None:

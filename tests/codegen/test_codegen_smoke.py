@@ -185,15 +185,69 @@ def test_input_validation():
 
 
 def test_concurrent_loads_share_one_cache_entry(tmp_path):
-    env = dict(os.environ, ARMCTL_CACHE=str(tmp_path / "cache"), ARMCTL_BUILD=str(tmp_path / "nobuild"))
+    """Three processes load the same new arm at once, and all three really build it.
+
+    The compiler wrapper is a barrier: each build waits in it until all three
+    processes are compiling, so every process has missed the cache and all
+    three race to rename their build into place. Each must end up with the
+    one winning entry, and no temporary directory may be left behind."""
+    nproc = 3
+    marks = tmp_path / "marks"
+    marks.mkdir()
+    cc = tmp_path / "cc-barrier"
+    cc.write_text('#!/bin/sh\ntouch "%s/cc.$$"\ni=0\n'
+                  'while [ "$(ls "%s" | grep -c "^cc\\.")" -lt %d ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done\n'
+                  'exec %s "$@" -O0\n' % (marks, marks, nproc, os.environ.get("CC") or "cc"))
+    cc.chmod(0o755)
+    env = dict(os.environ, ARMCTL_CACHE=str(tmp_path / "cache"), ARMCTL_BUILD=str(tmp_path / "nobuild"),
+               CC=str(cc))
     code = ("from armctl import arms; a = arms.load(%r); print(a._lib._name); "
             "assert abs(a.M([0.1, 0.0, 0.2])[0, 0]) > 0" % str(BRANCHY))
-    procs = [subprocess.Popen([PY, "-c", code], env=env, stdout=subprocess.PIPE, text=True) for _ in range(3)]
-    outs = [p.communicate()[0].strip() for p in procs]
+    procs = [subprocess.Popen([PY, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
+             for _ in range(nproc)]
+    outs = [p.communicate(timeout=300)[0].strip() for p in procs]
     assert all(p.returncode == 0 for p in procs)
+    assert len(list(marks.iterdir())) == nproc, "not every process built: no race happened"
     assert len(set(outs)) == 1
     entries = [d.name for d in (tmp_path / "cache").iterdir()]
-    assert len(entries) == 1 and not entries[0].startswith(".tmp")
+    assert len(entries) == 1 and not entries[0].startswith(".tmp"), entries
+
+
+def test_cache_follows_model_generator_and_name(tmp_path, monkeypatch):
+    """The cache entry is keyed by the model's bytes, every generator source and the arm name:
+    reused while all three stay, rebuilt when any changes."""
+    def lib(a):
+        return a._lib._name
+    assert {f.name for f in (REPO / "codegen").glob("*.py")} <= {f.name for f in codegen.build.generator_files()}
+    assert (REPO / "core" / "include" / "armctl" / "model.h").resolve() in \
+        [f.resolve() for f in codegen.build.generator_files()]
+    text = TWOJOINT.read_text()
+    p = tmp_path / "arm2.xml"
+    p.write_text(text)
+    a = arms.load(str(p))
+    assert lib(arms.load(str(p))) == lib(a)
+    # same bytes under another name (another C prefix): its own entry, same dynamics
+    (tmp_path / "other").mkdir()
+    p2 = tmp_path / "other" / "arm2b.xml"
+    p2.write_text(text)
+    b = arms.load(str(p2))
+    assert b.name == "arm2b" and lib(b) != lib(a)
+    np.testing.assert_array_equal(b.M([0.3, -0.4]), a.M([0.3, -0.4]))
+    # the model changes: regenerated, with the new mass
+    assert 'mass="1.32"' in text
+    p.write_text(text.replace('mass="1.32"', 'mass="2.64"'))
+    c = arms.load(str(p))
+    assert lib(c) != lib(a) and c.M([0.3, -0.4])[1, 1] > a.M([0.3, -0.4])[1, 1]
+    # a generator source changes: regenerated
+    extra = tmp_path / "extra_generator_source.py"
+    extra.write_text("# v1\n")
+    files = codegen.build.generator_files
+    monkeypatch.setattr(codegen.build, "generator_files", lambda: files() + [extra])
+    d = arms.load(str(p))
+    extra.write_text("# v2\n")
+    e = arms.load(str(p))
+    assert len({lib(c), lib(d), lib(e)}) == 3
+    np.testing.assert_array_equal(e.M([0.3, -0.4]), c.M([0.3, -0.4]))
 
 
 def _evaluate(model, exprs, q, dq):

@@ -11,8 +11,8 @@ built like this:
   content hash matches the current model file and generator (make keeps it
   current), else falls back to the cache;
 - otherwise the arm is generated and compiled into the cache
-  ($ARMCTL_CACHE or ~/.cache/armctl/arms/<key>, key = sha256 of model file +
-  generator sources). It is built in a private temporary directory and moved
+  ($ARMCTL_CACHE or ~/.cache/armctl/arms, entry <key>-<name>, key = sha256
+  of model file + generator sources). It is built in a private temporary directory and moved
   into place with an atomic rename, so concurrent loads are safe (the loser
   of the race uses the winner's copy).
 
@@ -26,6 +26,7 @@ Differences from abr_control (see codegen/README.md): g HOLDS the arm
 have w >= 0, everything is float64.
 """
 import ctypes
+import hashlib
 import os
 import pathlib
 import shutil
@@ -76,27 +77,20 @@ def cache_root():
     return pathlib.Path.home() / ".cache" / "armctl" / "arms"
 
 
-def _arm_name(path):
-    name = pathlib.Path(path).name.split(".")[0]
-    name = "".join(ch if (ch.isalnum() or ch == "_") else "_" for ch in name)
-    return ("arm_" + name) if name[:1].isdigit() else name
-
-
 def _read_hash(so, name):
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
         return lib, d.source_hash.decode()
-    except OSError:
+    except (OSError, ValueError):  # not loadable, or no NAME_model in it
         return None, None
 
 
 def _locate(path, name, ee, build_first):
-    """(ctypes lib, name) of the compiled arm for model file `path`."""
+    """(ctypes lib, content key) of the compiled arm for model file `path`."""
     cb = _codegen()
     key = cb.source_key(path)
     if ee != "EE":
-        import hashlib
         key = hashlib.sha256((key + "\0ee=" + ee).encode()).hexdigest()
     if build_first and ee == "EE":
         so = _lib.build_dir() / "arms" / name / ("lib%s.so" % name)
@@ -105,7 +99,9 @@ def _locate(path, name, ee, build_first):
             if h == key:
                 return lib, key
     root = cache_root()
-    final = root / key
+    # The arm name is part of the entry: two files with the same bytes but
+    # different names (so different C prefixes) must not share one entry.
+    final = root / ("%s-%s" % (key, name))
     so = final / ("lib%s.so" % name)
     if not so.exists():
         root.mkdir(parents=True, exist_ok=True)
@@ -137,7 +133,7 @@ def load(name_or_path, ee="EE"):
             raise FileNotFoundError("armctl.arms.load: %s is neither a shipped arm (%s) nor a file"
                                     % (s, ", ".join(sorted(x.stem for x in MODELS.glob("*.xml")))))
         path = p.resolve()
-        name = _arm_name(p)
+        name = _codegen().default_name(p)
         build_first = path.parent == MODELS.resolve() and path.suffix == ".xml"
     lib, key = _locate(path, name, ee, build_first)
     return Arm(lib, name, str(path), ee)
