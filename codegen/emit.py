@@ -4,7 +4,7 @@ Output is deterministic (fixed emission order, terms sorted by their printed
 text, no timestamps), uses only <math.h> and armctl/model.h, and keeps no
 state: every temporary is a `const double` local. Constants are printed with
 %.17g. Each function computes only the temporaries its outputs need; T/J/dJ
-dispatch on the frame id with one `case` per frame.
+dispatch on the frame id with one `if (frame == k)` block per frame.
 """
 import math
 import time
@@ -125,6 +125,66 @@ class Emitter:
         self.sha = sha
         self.pr = Printer()
         self.lumped_note = lumped_note
+
+    # -- the public functions: one table, printed as definitions (.c) and prototypes (.h)
+    def api(self):
+        """{suffix: (contract comment lines, C declaration)} of every public function."""
+        N, n, nf = self.name, self.m.n, len(self.m.frames)
+        q = "const double *q"
+        dq = "const double *dq"
+        bad = "0, or -1 (outputs untouched) if frame is not in 0..%d." % (nf - 1)
+        fns = [
+            ("T", "int", [q, "int frame", "double *T /* 4 x 4 */"],
+             ["World <- frame homogeneous transform at joint positions q (%d: rad, m for slides)," % n,
+              "4 x 4 row-major, metres. " + bad]),
+            ("J", "int", [q, "int frame", "const double *offset /* 3 or NULL */", "double *J /* 6 x %d */" % n],
+             ["Geometric Jacobian of the point `offset` (frame coordinates, m; NULL = frame origin),",
+              "6 x %d row-major: rows vx vy vz wx wy wz, world axes." % n, bad]),
+            ("M", "void", [q, "double *M /* %d x %d */" % (n, n)],
+             ["Joint-space inertia at q, %d x %d row-major, symmetric (kg m^2; kg for slides), no armature."
+              % (n, n)]),
+            ("g", "void", [q, "double *g /* %d */" % n],
+             ["Torque (N m; N for slides) that HOLDS the arm against gravity at q: +g, = MuJoCo's",
+              "qfrc_bias at dq = 0 (abr_control's g has the opposite sign)."]),
+            ("Cdq", "void", [q, dq, "double *c /* %d */" % n],
+             ["Coriolis and centripetal torque C(q, dq) dq at joint velocities dq (rad/s, m/s),",
+              "= MuJoCo's qfrc_bias(q, dq) - g(q)."]),
+        ]
+        if self.m.with_derivs:
+            fns += [
+                ("dJ", "int", [q, dq, "int frame", "const double *offset /* 3 or NULL */",
+                               "double *dJ /* 6 x %d */" % n],
+                 ["Time derivative of J(q, frame, offset) along dq, 6 x %d, laid out as J." % n, bad]),
+                ("C", "void", [q, dq, "double *C /* %d x %d */" % (n, n)],
+                 ["Coriolis matrix in Christoffel form, %d x %d row-major: C dq = Cdq and" % (n, n),
+                  "dM/dt - 2C is skew-symmetric."]),
+            ]
+        fns.append(("osc_terms", "int", [q, dq, "int frame", "const double *offset /* 3 or NULL */",
+                                         "double *T /* 4 x 4 */", "double *J /* 6 x %d */" % n,
+                                         "double *M /* %d x %d */" % (n, n), "double *g /* %d */" % n,
+                                         "double *cdq /* %d */" % n],
+                    ["One OSC step with shared subexpressions: T of the frame itself (offset not applied),",
+                     "J of the point offset, M, g, cdq = Cdq, each as above; any output may be NULL.", bad]))
+        out = {}
+        for suffix, ret, params, doc in fns:
+            decl = "%s %s_%s(" % (ret, N, suffix)
+            lines = []
+            for k, prm in enumerate(params):
+                piece = prm + (", " if k + 1 < len(params) else ")")
+                if len(decl) + len(piece.rstrip()) > 100:
+                    lines.append(decl.rstrip())
+                    decl = "    "
+                decl += piece
+            lines.append(decl)
+            comment = ["/* " + doc[0]] + [" * " + x for x in doc[1:]]
+            comment[-1] += " */"
+            out[suffix] = (comment, lines)
+        return out
+
+    def head(self, suffix):
+        """Contract comment and declaration lines that open function `suffix` in the .c."""
+        comment, decl = self.api()[suffix]
+        return comment + decl
 
     # -- a block of temporaries
     def defs(self, idx, indent):
@@ -281,10 +341,19 @@ class Emitter:
         c.append("")
 
         def rvec(fi, ind):
+            """r = R offset, the offset in world axes; constant 0 and +-1 entries folded
+            (the C compiler may not fold 0.0 * x itself: x could be Inf or NaN)."""
             R = self.frame_R(fi)
-            return ["%sdouble r[3];" % ind] + [
-                "%sr[%d] = %s;" % (ind, i, " + ".join("(%s)*offset[%d]" % (self.pr(R[3 * i + k]), k)
-                                                   for k in range(3))) for i in range(3)]
+            out = ["%sdouble r[3];" % ind]
+            for i in range(3):
+                terms = []
+                for k in range(3):
+                    e = self.pr(R[3 * i + k])
+                    if e in ("0.0", "-0.0"):
+                        continue
+                    terms.append({"1.0": "offset[%d]", "-1.0": "-offset[%d]"}.get(e, "(" + e + ")*offset[%d]") % k)
+                out.append("%sr[%d] = %s;" % (ind, i, " + ".join(terms) if terms else "0.0"))
+            return out
 
         def timed(label, fn):
             t0 = time.time()
@@ -379,23 +448,16 @@ class Emitter:
             return L + rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
 
         def gen_T():
-            return chain(["/* world <- frame transform, 4 x 4 row-major. 0, or -1 for a bad frame. */",
-                          "int %s_T(const double *q, int frame, double *T /* 4 x 4 */)" % N, "{", "    (void)q;"],
-                         base_fk, blk_T)
+            return chain(self.head("T") + ["{", "    (void)q;"], base_fk, blk_T)
 
         def gen_J():
-            return chain(["/* Geometric Jacobian of a point at `offset` (frame coords, NULL = origin), 6 x %d. */" % n,
-                          "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */)"
-                          % (N, n), "{", "    (void)q;"], base_J, blk_J, 1)
+            return chain(self.head("J") + ["{", "    (void)q;"], base_J, blk_J, 1)
 
         def gen_dJ():
-            return chain(["/* Time derivative of J along dq, 6 x %d (same point and layout as J). */" % n,
-                          "int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
-                          "double *dJ /* 6 x %d */)" % (N, n), "{", "    (void)q;", "    (void)dq;"],
-                         base_dJ, blk_dJ, 2)
+            return chain(self.head("dJ") + ["{", "    (void)q;", "    (void)dq;"], base_dJ, blk_dJ, 2)
 
-        def simple(fname, sig, arr, outs, doc, params):
-            L = ["/* %s */" % doc, "void %s_%s(%s)" % (N, fname, sig), "{"]
+        def simple(fname, arr, outs, params):
+            L = self.head(fname) + ["{"]
             L += ["    (void)%s;" % x for x in params]
             _, d = self.block(outs, "    ")
             return L + d + self.assign(arr, outs, "    ") + ["}", ""]
@@ -403,27 +465,15 @@ class Emitter:
         Mflat = self.flatten(m.M)
         c += timed("T", gen_T)
         c += timed("J", gen_J)
-        c += timed("M", lambda: simple("M", "const double *q, double *M /* %d x %d */" % (n, n), "M", Mflat,
-                                        "Joint-space inertia, symmetric.", ["q"]))
-        c += timed("g", lambda: simple("g", "const double *q, double *g /* %d */" % n, "g", m.g,
-                                        "Torque holding the arm against gravity (+g = qfrc_bias at dq = 0).",
-                                        ["q"]))
-        c += timed("Cdq", lambda: simple("Cdq", "const double *q, const double *dq, double *c /* %d */" % n,
-                                          "c", m.Cdq, "Coriolis and centripetal torque C(q,dq) dq.",
-                                          ["q", "dq"]))
+        c += timed("M", lambda: simple("M", "M", Mflat, ["q"]))
+        c += timed("g", lambda: simple("g", "g", m.g, ["q"]))
+        c += timed("Cdq", lambda: simple("Cdq", "c", m.Cdq, ["q", "dq"]))
         if m.with_derivs:
             c += timed("dJ", gen_dJ)
-            c += timed("C", lambda: simple("C", "const double *q, const double *dq, double *C /* %d x %d */"
-                                            % (n, n), "C", self.flatten(m.C),
-                                            "Coriolis matrix, Christoffel form: C dq = Cdq, dM/dt - 2C skew.",
-                                            ["q", "dq"]))
+            c += timed("C", lambda: simple("C", "C", self.flatten(m.C), ["q", "dq"]))
 
         def gen_osc():
-            L = ["/* One OSC step: T, J of frame/offset, M, g, Cdq; shared subexpressions; outputs may be NULL. */",
-                 "int %s_osc_terms(const double *q, const double *dq, int frame, const double *offset," % N,
-                 "    double *T /* 4 x 4 */, double *J /* 6 x %d */, double *M /* %d x %d */," % (n, n, n),
-                 "    double *g /* %d */, double *cdq /* %d */)" % (n, n),
-                 "{", "    (void)q;", "    (void)dq;",
+            L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
                  "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
             base = Mflat + list(m.g)
             idx, d = self.block(base, "    ")
@@ -524,17 +574,9 @@ class Emitter:
               '#include "armctl/model.h"', "",
               "#define %s_NDOF %d" % (G, n), "#define %s_NFRAMES %d" % (G, len(m.frames)),
               "#define %s_EE_FRAME %d" % (G, m.ee_frame), "",
-              "extern const armctl_model %s_model;" % N, "",
-              "int %s_T(const double *q, int frame, double *T /* 4 x 4 */);" % N,
-              "int %s_J(const double *q, int frame, const double *offset, double *J /* 6 x %d */);" % (N, n),
-              "void %s_M(const double *q, double *M /* %d x %d */);" % (N, n, n),
-              "void %s_g(const double *q, double *g /* %d */);" % (N, n),
-              "void %s_Cdq(const double *q, const double *dq, double *c /* %d */);" % (N, n)]
-        if m.with_derivs:
-            L += ["int %s_dJ(const double *q, const double *dq, int frame, const double *offset, "
-                  "double *dJ /* 6 x %d */);" % (N, n),
-                  "void %s_C(const double *q, const double *dq, double *C /* %d x %d */);" % (N, n, n)]
-        L += ["int %s_osc_terms(const double *q, const double *dq, int frame, const double *offset," % N,
-              "    double *T, double *J, double *M, double *g, double *cdq);", "",
-              "#endif", ""]
+              "/* Descriptor: name, sizes, frame table, limits, rest posture and the functions below. */",
+              "extern const armctl_model %s_model;" % N, ""]
+        for comment, decl in self.api().values():
+            L += comment + decl[:-1] + [decl[-1] + ";", ""]
+        L += ["#endif", ""]
         return "\n".join(L)

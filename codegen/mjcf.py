@@ -480,11 +480,17 @@ def parse(text, source, ee="EE", name=None):
             if "forcerange" in a and _is_true(a.get("forcelimited"), True, r.autolimits):
                 fr = r.floats(el, "forcerange", 2, a)
                 lim = max(abs(fr[0]), abs(fr[1]))
-            if el.tag in ("motor", "general") and "ctrlrange" in a and \
+            # force = gain * gear * ctrl bounds the torque only for a fixed gain without bias
+            # (motor; general with its default gaintype/biastype); position, velocity, ... servos
+            # add a state-dependent bias, so only their forcerange bounds them.
+            affine = el.tag == "general" and (a.get("gaintype", "fixed") != "fixed" or
+                                              a.get("biastype", "none") != "none")
+            if el.tag in ("motor", "general") and not affine and "ctrlrange" in a and \
                     _is_true(a.get("ctrllimited"), True, r.autolimits):
                 cr = r.floats(el, "ctrlrange", 2, a)
                 gear = float(a.get("gear", "1").split()[0])
-                lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear))
+                gain = float(a.get("gainprm", "1").split()[0]) if el.tag == "general" else 1.0
+                lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear) * abs(gain))
             tau[jn] = tau.get(jn, 0.0) + lim
 
     # Pass 2: the chain bodies.

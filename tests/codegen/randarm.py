@@ -278,7 +278,15 @@ class _Arm:
         out.append("  </worldbody>\n")
         out.append("  <actuator>\n")
         for i in range(n):
-            out.append('    <motor joint="j%d" ctrlrange="-10 10" ctrllimited="true"/>\n' % i)
+            # torque limits in every form codegen reads: ctrlrange x |gear| (x |gain| for general),
+            # forcerange, both (the smaller wins), and a servo bounded by its forcerange only
+            k = (i + self.seed) % 5
+            out.append(('    <motor joint="j%d" ctrlrange="-10 10" ctrllimited="true"/>\n',
+                        '    <motor joint="j%d" ctrlrange="-3 4" ctrllimited="true" gear="-2.5"/>\n',
+                        '    <general joint="j%d" ctrlrange="-2 2" ctrllimited="true" gainprm="3.5" gear="1.5"/>\n',
+                        '    <motor joint="j%d" ctrlrange="-10 10" ctrllimited="true" forcerange="-7 7" forcelimited="true"/>\n',
+                        '    <position joint="j%d" kp="20" ctrlrange="-1 1" ctrllimited="true" forcerange="-12 12" forcelimited="true"/>\n')[k] % i)
+            self.features.add("actuator:%d" % k)
         out.append("  </actuator>\n")
         out.append("</mujoco>\n")
         return "".join(out)

@@ -1,8 +1,13 @@
 """Quick guard of codegen itself (the thorough MuJoCo proofs are test_vs_mujoco.py).
 
 - twojoint: M against the closed-form planar two-link inertia, g == 0 exactly;
-- two generator runs in separate processes give byte-identical C and headers;
-- the generated C compiles with -std=c99 -Wall -Wextra -pedantic -Werror;
+- two generator runs in separate processes give byte-identical C and headers (every shipped
+  arm, branchy, a random 8-joint arm);
+- the generated C compiles with -std=c99 -Wall -Wextra -pedantic -Werror, calls only libm,
+  has no writable static data (objdump/nm of the object) and its header names model, hash,
+  key, generator and frames, with a contract on every function;
+- bad frame ids return -1 and leave the outputs untouched; the cache follows model, generator
+  and name, and really survives three processes racing;
 - osc_terms equals the separate functions; C dq = Cdq; dM/dt = C + C^T;
   dJ matches a central difference of J;
 - tests/codegen/models/branchy.xml (slide joint, fullinertia, degrees, mixed
@@ -23,6 +28,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tests" / "python"))
+sys.path.insert(0, str(HERE))
 
 from armctl import arms  # noqa: E402
 from codegen.sources import ModelError  # noqa: E402
@@ -61,22 +67,111 @@ def test_twojoint_mass_matrix_closed_form():
     assert "g[0] = 0.0;" in src and "g[1] = 0.0;" in src
 
 
-def test_deterministic_and_pedantic_clean(tmp_path):
-    outs = []
-    for k in range(2):
-        d = tmp_path / ("run%d" % k)
-        subprocess.run([PY, "-m", "codegen", str(BRANCHY), "--name", "branchy", "--out", str(d), "--quiet"],
-                       cwd=REPO, check=True, env=dict(os.environ, PYTHONHASHSEED=str(k + 1)))
-        outs.append(((d / "branchy.c").read_bytes(), (d / "branchy.h").read_bytes()))
-    assert outs[0] == outs[1]
-    d = tmp_path / "run0"
-    subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O1", "-c",
-                    "-I", str(REPO / "core" / "include"), "-I", str(d), str(d / "branchy.c"),
-                    "-o", str(d / "branchy.o")], check=True)
-    text = outs[0][0].decode()
-    assert "malloc" not in text and "static double" not in text
-    includes = sorted({ln for ln in text.splitlines() if ln.startswith("#include")})
-    assert includes == ['#include "branchy.h"', "#include <math.h>"]
+_GEN = """import sys
+from codegen.build import generate
+for p in sys.argv[2:]:
+    generate(p, out=sys.argv[1], progress=False)
+"""
+# every shipped MJCF arm, branchy (slide, fullinertia, degrees, classes, a lumped finger) and the
+# 8-joint random arm: what the generated-code properties below are checked on
+GEN_MODELS = sorted((REPO / "sim" / "models").glob("*.xml")) + [BRANCHY]
+LIBM = {"sin", "cos", "sqrt", "fabs", "tan", "atan2", "exp", "log", "pow", "sincos"}
+NOHEAP_FORBIDDEN = ("malloc", "calloc", "realloc", "free", "alloca", "printf", "errno")
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    """{name: (c bytes, h bytes, directory)}: every GEN_MODELS arm and random arm 6, generated
+    by two separate processes with different hash seeds, which must agree byte for byte."""
+    import randarm
+    tmp = tmp_path_factory.mktemp("gen")
+    models = [str(m) for m in GEN_MODELS] + [str(randarm.write_arm(6, tmp)[0])]
+    procs = [subprocess.Popen([PY, "-c", _GEN, str(tmp / ("run%d" % k))] + models, cwd=REPO,
+                              env=dict(os.environ, PYTHONHASHSEED=str(k + 1), PYTHONPATH=str(REPO)))
+             for k in range(2)]
+    assert [p.wait(timeout=600) for p in procs] == [0, 0]
+    out = {}
+    for m in models:
+        name = codegen.build.default_name(m)
+        runs = [((tmp / ("run%d" % k) / (name + ".c")).read_bytes(), (tmp / ("run%d" % k) / (name + ".h")).read_bytes())
+                for k in range(2)]
+        assert runs[0] == runs[1], "%s: two generator runs differ" % m
+        out[name] = runs[0] + (tmp / "run0",)
+    return out
+
+
+def test_deterministic(generated):
+    """Byte-identical output across runs (checked in the fixture) for every arm listed."""
+    names = {codegen.build.default_name(m) for m in GEN_MODELS}
+    assert names | {"randarm6"} == set(generated)
+
+
+def test_generated_c_is_pedantic_clean_without_heap_or_mutable_state(generated, tmp_path):
+    """Compiles with -std=c99 -Wall -Wextra -pedantic -Werror; includes only <math.h> and its
+    header (which includes only armctl/model.h); calls nothing but libm; no writable data
+    (.data/.bss empty: only const tables and relro pointers); every `static` is const or a function."""
+    import re
+    names = sorted(n for n in generated if n != "randarm6")  # the 1 MB random arm: text checks only
+    procs = {}
+    for n in names:
+        d = generated[n][2]
+        procs[n] = subprocess.Popen(["cc", "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O0", "-c",
+                                     "-I", str(REPO / "core" / "include"), "-I", str(d), str(d / (n + ".c")),
+                                     "-o", str(tmp_path / (n + ".o"))])
+    assert {n: p.wait() for n, p in procs.items()} == {n: 0 for n in names}
+    for n, (c, h, _) in generated.items():
+        text, head = c.decode(), h.decode()
+        assert sorted({ln for ln in text.splitlines() if ln.startswith("#include")}) == \
+            ['#include "%s.h"' % n, "#include <math.h>"], n
+        assert [ln for ln in head.splitlines() if ln.startswith("#include")] == ['#include "armctl/model.h"'], n
+        for word in NOHEAP_FORBIDDEN:
+            assert not re.search(r"\b%s\b" % word, text), (n, word)
+        statics = [ln for ln in text.splitlines() if re.match(r"\s*static\b", ln)]
+        bad = [ln for ln in statics if not re.match(r"static (const \w+( \*const)? %s_\w+\[|void %s_\w+\()" % (n, n), ln)]
+        assert not bad, (n, bad)
+    for n in names:
+        o = str(tmp_path / (n + ".o"))
+        und = subprocess.run(["nm", "-u", o], capture_output=True, text=True, check=True).stdout.split()
+        und = {u for u in und if u != "U"}
+        assert und <= LIBM, (n, und - LIBM)
+        common = [ln for ln in subprocess.run(["nm", o], capture_output=True, text=True, check=True).stdout.splitlines()
+                  if ln.split()[-2:-1] == ["C"]]
+        assert not common, (n, common)
+        secs = subprocess.run(["objdump", "-h", o], capture_output=True, text=True, check=True).stdout.splitlines()
+        for ln in secs:
+            f = ln.split()
+            if len(f) >= 3 and f[0].isdigit():
+                sec, size = f[1], int(f[2], 16)
+                writable = sec in (".data", ".bss") or (sec.startswith((".data.", ".bss.")) and
+                                                        not sec.startswith(".data.rel.ro"))
+                assert not (writable and size), "%s: %d bytes of writable static data in %s" % (n, size, sec)
+
+
+def test_header_names_model_hash_and_generator(generated):
+    """The header comment names the model file, its sha256, the content key and the generator
+    version, lists every frame, and gives every function a contract comment (.h and .c)."""
+    import hashlib
+    import re
+    from codegen import emit
+    for m in GEN_MODELS:
+        n = codegen.build.default_name(m)
+        c, h = generated[n][0].decode(), generated[n][1].decode()
+        sha = hashlib.sha256(m.read_bytes()).hexdigest()
+        assert "Model: %s (sha256 %s)" % (m.name, sha) in h and "Model: %s (sha256 %s)" % (m.name, sha) in c
+        assert emit.VERSION in h and emit.VERSION in c
+        assert "Content key (model + generator, = %s_model.source_hash): %s." % (n, codegen.build.source_key(m)) in h
+        for src in (h, c):
+            for fn in ("T", "J", "dJ", "M", "g", "Cdq", "C", "osc_terms"):
+                i = src.index("\n%s %s_%s(" % ("int" if fn in ("T", "J", "dJ", "osc_terms") else "void", n, fn))
+                assert src[:i].rstrip().endswith("*/"), (n, fn)
+        nframes = int(re.search(r"#define %s_NFRAMES (\d+)" % n.upper(), h).group(1))
+        assert len(re.findall(r"^ \* +\d+ \S+ +(body|com|joint|site)$", h, re.M)) == nframes
+        assert len(c) < 2_000_000, (n, len(c))
+        if n in ("twojoint", "threejoint"):  # planar arms, gravity along the joint axes: g is the constant 0
+            body = c[c.index("void %s_g(" % n):]
+            body = body[:body.index("\n}\n")]
+            assert all(("g[%d] = 0.0;" % i) in body for i in range({"twojoint": 2, "threejoint": 3}[n]))
+            assert "cos(" not in body and "sin(" not in body
 
 
 def test_fused_and_derivatives_consistent():
@@ -182,6 +277,58 @@ def test_input_validation():
     with pytest.raises(KeyError, match="link1:com"):
         arm.J("no_such_frame", [0.0, 0.0])
     assert arm.frames[arm.frames.index("EE")] == "EE" and arm.ee_frame == "EE"
+    q, dq = [0.1, 0.2], [0.3, 0.4]
+    calls = {"T": lambda q, dq, x: arm.T("EE", q), "Tx": lambda q, dq, x: arm.Tx("EE", q, x),
+             "R": lambda q, dq, x: arm.R("EE", q), "quaternion": lambda q, dq, x: arm.quaternion("EE", q),
+             "J": lambda q, dq, x: arm.J("EE", q, x), "dJ": lambda q, dq, x: arm.dJ("EE", q, dq, x),
+             "M": lambda q, dq, x: arm.M(q), "g": lambda q, dq, x: arm.g(q),
+             "Cdq": lambda q, dq, x: arm.Cdq(q, dq), "C": lambda q, dq, x: arm.C(q, dq),
+             "osc_terms": lambda q, dq, x: arm.osc_terms("EE", q, dq, x)}
+    for name, f in calls.items():
+        f(q, dq, [0.0, 0.0, 0.1])                       # fine
+        with pytest.raises(ValueError, match="q has 1 elements, the arm needs 2"):
+            f([0.0], dq, None)
+        with pytest.raises(ValueError, match=r"q has non-finite entries at \[1\]"):
+            f([0.0, np.nan], dq, None)
+        if name in ("dJ", "Cdq", "C", "osc_terms"):
+            with pytest.raises(ValueError, match="dq has 3 elements, the arm needs 2"):
+                f(q, [0.0, 0.0, 0.0], None)
+            with pytest.raises(ValueError, match=r"dq has non-finite entries at \[0\]"):
+                f(q, [np.inf, 0.0], None)
+        if name in ("Tx", "J", "dJ", "osc_terms"):
+            with pytest.raises(ValueError, match="x \\(offset\\) has 2 elements, the arm needs 3"):
+                f(q, dq, [0.0, 0.0])
+            with pytest.raises(ValueError, match="x \\(offset\\) has non-finite"):
+                f(q, dq, [0.0, np.nan, 0.0])
+    for name in ("T", "Tx", "R", "quaternion", "J", "dJ", "osc_terms"):
+        with pytest.raises(KeyError, match="no_such_frame.*link1:com"):
+            getattr(arm, name)("no_such_frame", *([q, dq] if name in ("dJ", "osc_terms") else [q]))
+    assert arm.ndof == 2 and len(arm.frames) == 7
+    assert arm.q_rest.shape == arm.q_min.shape == arm.q_max.shape == arm.tau_max.shape == (2,)
+
+
+@pytest.mark.parametrize("model", [TWOJOINT, BRANCHY, REPO / "sim" / "models" / "ur5.xml"],
+                         ids=lambda p: p.stem)
+def test_bad_frame_id_returns_minus_one(model):
+    """T, J, dJ and osc_terms of the C descriptor return -1 for a frame outside 0..nframes-1 and
+    leave every output untouched; 0 for every valid frame."""
+    import ctypes
+    arm = arms.load(str(model))
+    d, n = arm._d, arm.ndof
+    dp = ctypes.POINTER(ctypes.c_double)
+    q, dq, x = np.full(n, 0.3), np.full(n, -0.2), np.array([0.01, 0.02, 0.03])
+    for frame in (-1, -1000, d.nframes, d.nframes + 1, 2 ** 31 - 1, -2 ** 31) + tuple(range(d.nframes)):
+        bufs = [np.full(16, 7.0), np.full(6 * n, 7.0), np.full(6 * n, 7.0), np.full(n * n, 7.0), np.full(n, 7.0),
+                np.full(n, 7.0)]
+        T, J, dJ, M, g, c = (b.ctypes.data_as(dp) for b in bufs)
+        qp, dqp, xp = q.ctypes.data_as(dp), dq.ctypes.data_as(dp), x.ctypes.data_as(dp)
+        rets = [d.T(qp, frame, T), d.J(qp, frame, xp, J), d.J(qp, frame, None, J), d.dJ(qp, dqp, frame, xp, dJ),
+                d.osc_terms(qp, dqp, frame, xp, T, J, M, g, c)]
+        if 0 <= frame < d.nframes:
+            assert rets == [0] * 5, (frame, rets)
+        else:
+            assert rets == [-1] * 5, (frame, rets)
+            assert all(np.all(b == 7.0) for b in bufs), frame
 
 
 def test_concurrent_loads_share_one_cache_entry(tmp_path):

@@ -150,6 +150,36 @@ def test_descriptor_matches_model(case_for, arm_id):
         if lim[j] and hasattr(arm, "q_min"):
             assert arm.q_min[i] == pytest.approx(rng_[j, 0], abs=1e-12)
             assert arm.q_max[i] == pytest.approx(rng_[j, 1], abs=1e-12)
+    # Torque limits from MuJoCo's compiled actuators, summed per joint: |force| <= max|forcerange|
+    # if force-limited, and <= max|ctrlrange| |gain| |gear| for a fixed gain without bias (motor).
+    act_j = {(int(t), int(tid)) for t, tid in zip(mjm.field("actuator_trntype").ravel(),
+                                                   mjm.field("actuator_trnid")[:, 0])}
+    tau = np.zeros(case.n)
+    have = np.zeros(case.n, dtype=bool)
+    for a in range(mjm.nu):
+        if int(mjm.field("actuator_trntype")[a, 0]) != 0 or int(mjm.field("actuator_trnid")[a, 0]) not in \
+                case.chain_joints:
+            continue
+        i = case.chain_joints.index(int(mjm.field("actuator_trnid")[a, 0]))
+        t = np.inf
+        if mjm.field("actuator_forcelimited")[a, 0]:
+            t = np.abs(mjm.field("actuator_forcerange")[a]).max()
+        if mjm.field("actuator_ctrllimited")[a, 0] and mjm.field("actuator_gaintype")[a, 0] == 0 \
+                and mjm.field("actuator_biastype")[a, 0] == 0:
+            t = min(t, np.abs(mjm.field("actuator_ctrlrange")[a]).max() * abs(mjm.field("actuator_gainprm")[a, 0])
+                    * abs(mjm.field("actuator_gear")[a, 0]))
+        tau[i] += t
+        have[i] = True
+    assert act_j  # every arm here has actuators
+    np.testing.assert_allclose(arm.tau_max, np.where(have, tau, np.inf), rtol=1e-15, atol=0)
+    # Rest posture: keyframe "rest", else "home", else the first key, else qpos0 (codegen/README.md)
+    keys = mjm.names("key") if mjm.nkey else []
+    if mjm.nkey:
+        k = keys.index("rest") if "rest" in keys else keys.index("home") if "home" in keys else 0
+        rest = mjm.field("key_qpos")[k]
+    else:
+        rest = case.qpos0
+    np.testing.assert_allclose(arm.q_rest, rest[case.qadr], rtol=0, atol=1e-12)  # degrees -> rad: ulps
 
 
 def test_random_arms_cover_every_form():
@@ -164,7 +194,7 @@ def test_random_arms_cover_every_form():
     need |= {"angle:radian", "angle:degree", "angle:default", "inertia:diag", "inertia:full",
              "joint:slide", "joint:hinge", "joint:ref", "joint:class", "joint:class_slide",
              "joint:childclass", "childclass", "side_branch", "welded_body", "gravity:custom",
-             "multi_joint_body", "side_ball_joint"}
+             "multi_joint_body", "side_ball_joint"} | {"actuator:%d" % k for k in range(5)}
     assert not need - feats, need - feats
     assert len({s for s in feats if s.startswith("eulerseq:")}) >= 6
     ndofs = {randarm._Arm(s).ndof for s in RANDOM_SEEDS}

@@ -140,9 +140,12 @@ def load(name_or_path, ee="EE"):
 
 
 def _vec(x, n, what):
+    """x as a contiguous float64 vector of n finite numbers, else ValueError naming what is wrong."""
     a = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1))
     if a.size != n:
         raise ValueError("%s has %d elements, the arm needs %d" % (what, a.size, n))
+    if not np.all(np.isfinite(a)):
+        raise ValueError("%s has non-finite entries at %s: %s" % (what, np.flatnonzero(~np.isfinite(a)).tolist(), a))
     return a
 
 
@@ -151,7 +154,11 @@ def _ptr(a):
 
 
 class Arm:
-    """One generated arm. Methods take q (and dq) of length ndof; frames by name."""
+    """One generated arm. Methods take q (and dq) of length ndof; frames by name.
+
+    Wrong lengths and NaN/Inf entries in q, dq or x raise ValueError (a Python
+    caller is never in the control loop, so failing early beats NaN results);
+    an unknown frame name raises KeyError listing the frames."""
 
     def __init__(self, lib, name, source, ee="EE"):
         self._lib = lib
