@@ -1,6 +1,7 @@
 # codegen: generated arm dynamics for every shipped MJCF model.
 #
-# For each sim/models/NAME.xml of the shipped arms (whichever exist), writes
+# For each sim/models/NAME.xml (every file there is an arm: README.md's "drop
+# the file into sim/models/ and make generates it with the others"), writes
 # $(BUILD)/arms/NAME/NAME.{c,h} with `python -m codegen`, then compiles
 # $(BUILD)/arms/NAME/libNAME.so (ctypes / armctl.arms.load) and
 # $(BUILD)/arms/NAME/libNAME.a (C users: link it, include NAME.h with
@@ -10,8 +11,7 @@
 # Exported: ARMS_DIR, ARM_NAMES, ARM_LIBS_SO, ARM_LIBS_A.
 
 ARMS_DIR      := $(BUILD)/arms
-ARM_NAMES     := $(basename $(notdir $(wildcard $(addprefix sim/models/,onejoint.xml twojoint.xml \
-                   threejoint.xml ur5.xml jaco2.xml demo_vertical2.xml))))
+ARM_NAMES     := $(basename $(notdir $(sort $(wildcard sim/models/*.xml))))
 CODEGEN_SRCS  := $(sort $(wildcard codegen/*.py)) core/include/armctl/model.h
 ARM_LIBS_SO   := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).so)
 ARM_LIBS_A    := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).a)

@@ -422,3 +422,41 @@ def test_world_and_link_frame_dynamics_agree():
         a = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq), q, dq)
         b = _evaluate(m, flat(m.M_world) + list(m.g_world) + list(m.Cdq_world), q, dq)
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+
+
+def test_make_regenerates_only_on_model_or_generator_change(tmp_path):
+    """codegen/module.mk, dry-run (`make -n -W FILE`) on a build tree whose arm outputs are all
+    newer than their inputs: nothing to do; an arm's model file changed: exactly that arm is
+    regenerated (and recompiled); any generator source changed: every arm; another file: none."""
+    import time
+    arms_ = sorted(p.stem for p in (REPO / "sim" / "models").glob("*.xml"))  # every file there is an arm
+    assert {"onejoint", "twojoint", "threejoint", "ur5", "jaco2"} <= set(arms_)
+    future = time.time() + 100
+    targets = []
+    for k, ext in enumerate(("c", "h", "o", "a", "so")):
+        for a in arms_:
+            d = tmp_path / "arms" / a
+            d.mkdir(parents=True, exist_ok=True)
+            f = d / (("lib%s.%s" if ext in ("a", "so") else "%s.%s") % (a, ext))
+            f.write_text("")
+            os.utime(f, (future + k, future + k))
+            if ext == "so":
+                targets.append(str(f))
+
+    def regenerated(*what_if):
+        args = ["make", "-n", "BUILD=%s" % tmp_path] + ["-W%s" % w for w in what_if] + targets
+        out = subprocess.run(args, cwd=REPO, capture_output=True, text=True, check=True).stdout
+        gen = {ln.split("--name ")[1].split()[0] for ln in out.splitlines() if "-m codegen" in ln}
+        compiled = {a for a in arms_ if "-c %s/arms/%s/%s.c" % (tmp_path, a, a) in out}
+        assert gen == compiled, out  # what is regenerated is recompiled
+        return gen
+
+    assert regenerated() == set()
+    for a in arms_:
+        assert regenerated("sim/models/%s.xml" % a) == {a}
+    gen_srcs = sorted(str(p.relative_to(REPO)) for p in (REPO / "codegen").glob("*.py"))
+    gen_srcs.append("core/include/armctl/model.h")
+    assert sorted(str(f.relative_to(REPO)) for f in codegen.build.generator_files()) == gen_srcs
+    for src in gen_srcs:
+        assert regenerated(src) == set(arms_), src
+    assert regenerated("README.md", "sim/models/README.md", "tools/armctl/arms.py") == set()
