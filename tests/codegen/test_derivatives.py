@@ -27,28 +27,9 @@ import zlib
 import numpy as np
 import pytest
 
-
-def _conftest():
-    """This folder's conftest module (the instance pytest loaded, found by path).
-
-    `from conftest import ...` would be ambiguous: tests/python has a
-    conftest.py too, and both are plain modules named "conftest"."""
-    import importlib.util
-    import pathlib
-    import sys
-    path = pathlib.Path(__file__).resolve().parent / "conftest.py"
-    for mod in list(sys.modules.values()):
-        f = getattr(mod, "__file__", None)
-        if f and pathlib.Path(f).resolve() == path:
-            return mod
-    spec = importlib.util.spec_from_file_location("codegen_conftest", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    sys.modules["codegen_conftest"] = mod
-    return mod
+import cgcases as _cf  # this folder's shared helpers (conftest puts the folder on sys.path)
 
 
-_cf = _conftest()
 RANDOM_SEEDS, SHIPPED, Worst, arm_frames, frame_index = (_cf.RANDOM_SEEDS, _cf.SHIPPED, _cf.Worst,
                                                       _cf.arm_frames, _cf.frame_index)
 

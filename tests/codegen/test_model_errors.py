@@ -11,34 +11,15 @@ wrong arm, not a broken file. Both entry points are checked:
   subclass) with the same kind of message.
 """
 import os
-import pathlib
 import subprocess
 import sys
 
 import pytest
 
-
-def _conftest():
-    """This folder's conftest module (the instance pytest loaded, found by path).
-
-    `from conftest import ...` would be ambiguous: tests/python has a
-    conftest.py too, and both are plain modules named "conftest"."""
-    import importlib.util
-    import pathlib
-    import sys
-    path = pathlib.Path(__file__).resolve().parent / "conftest.py"
-    for mod in list(sys.modules.values()):
-        f = getattr(mod, "__file__", None)
-        if f and pathlib.Path(f).resolve() == path:
-            return mod
-    spec = importlib.util.spec_from_file_location("codegen_conftest", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    sys.modules["codegen_conftest"] = mod
-    return mod
+import cgcases as _cf  # this folder's shared helpers (conftest puts the folder on sys.path)
 
 
-REPO = _conftest().REPO
+REPO = _cf.REPO
 
 ARM_BODY = """
     <body name="link1" pos="0 0 0.1">
