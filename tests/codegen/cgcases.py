@@ -217,10 +217,9 @@ class Case:
         # mj_jac straight through ctypes into preallocated arrays: mj22.Model.jac
         # costs ~15 us a call, this ~2 us, and the proofs make ~10^5 calls.
         D = ctypes.POINTER(ctypes.c_double)
-        self._jp = np.zeros((3, mjm.nv))
-        self._jr = np.zeros((3, mjm.nv))
+        self._j6 = np.zeros((6, mjm.nv))  # rows 0-2 jacp, 3-5 jacr: one gather gives [Jv; Jw]
         self._pt = np.zeros(3)
-        self._jargs = (mjm._m, mjm._d, self._jp.ctypes.data_as(D), self._jr.ctypes.data_as(D),
+        self._jargs = (mjm._m, mjm._d, self._j6[:3].ctypes.data_as(D), self._j6[3:].ctypes.data_as(D),
                        self._pt.ctypes.data_as(D))
 
     def jac(self, body, point):
@@ -228,7 +227,7 @@ class Case:
         self._pt[:] = point
         m, d, jp, jr, pt = self._jargs
         self.mj._mj.mj_jac(m, d, jp, jr, pt, body)
-        return np.vstack([self._jp[:, self.dofs], self._jr[:, self.dofs]])
+        return self._j6[:, self.dofs]
 
     def sample(self, rng):
         """A random (q, dq) for the arm's chain."""

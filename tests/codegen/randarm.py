@@ -65,6 +65,7 @@ class _Arm:
 
     # -- orientation attribute in a given form ---------------------------
     def _ang(self, rad):
+        self.features.add("angle_used:" + ("degree" if self.degree else "radian"))
         return math.degrees(rad) if self.degree else rad
 
     def orient_attr(self, form):
@@ -80,6 +81,7 @@ class _Arm:
             a = _vec(rng, 1.0)
             return ' axisangle="%s"' % _fmt(a + [self._ang(rng.uniform(-math.pi, math.pi))])
         if form == "euler":
+            self.features.add("euler_with_eulerseq:" + self.eulerseq)  # eulerseq matters only here
             return ' euler="%s"' % _fmt([self._ang(rng.uniform(-math.pi, math.pi)) for _ in range(3)])
         if form == "xyaxes":
             x = _vec(rng, 1.0)

@@ -6,7 +6,7 @@ wrong arm, not a broken file. Both entry points are checked:
 
 - CLI `python -m codegen MODEL --name NAME --out DIR`: non-zero exit, a
   message on stderr naming the file and the element, no traceback, no
-  output files;
+  output files (all CLI runs are made up front, four processes at a time);
 - `armctl.arms.load(path)`: raises codegen.sources.ModelError (or a
   subclass) with the same kind of message.
 """
@@ -126,19 +126,44 @@ def test_mujoco_view_of_case(case, tmp_path):
             mj22.Model(str(tmp_path / main))
 
 
+def _cli(path, out, extra=()):
+    return subprocess.Popen([sys.executable, "-m", "codegen", str(path), "--name", "bad", "--out", str(out)]
+                            + list(extra), cwd=str(REPO), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=dict(os.environ, PYTHONPATH=str(REPO)))
+
+
+@pytest.fixture(scope="module")
+def cli_runs(tmp_path_factory):
+    """{case id: (model path, out dir, exit code, stdout, stderr)} of `python -m codegen` on every
+    CASES and INVALID model, run a few processes at a time (each is mostly interpreter start-up)."""
+    jobs = []
+    for cid, files, main, extra, _, _ in CASES:
+        d = tmp_path_factory.mktemp("cli_" + cid)
+        _write(d, files)
+        jobs.append((cid, d / main, d / "out", extra))
+    for cid, text, _ in INVALID:
+        d = tmp_path_factory.mktemp("cli_invalid_" + cid)
+        _write(d, {"m.xml": text})
+        jobs.append(("invalid:" + cid, d / "m.xml", d / "out", ()))
+    runs, running = {}, []
+    for job in jobs + [None] * 4:
+        if job is not None:
+            running.append((job, _cli(job[1], job[2], job[3])))
+        while running and (len(running) >= 4 or job is None):
+            (cid, path, out, _), proc = running.pop(0)
+            so, se = proc.communicate(timeout=120)
+            runs[cid] = (path, out, proc.returncode, so, se)
+    return runs
+
+
 @pytest.mark.parametrize("case", CASES, ids=IDS)
-def test_cli_error(case, tmp_path):
-    cid, files, main, extra, words, _ = case
-    _write(tmp_path, files)
-    out = tmp_path / "out"
-    path = tmp_path / main
-    r = subprocess.run([sys.executable, "-m", "codegen", str(path), "--name", "bad", "--out", str(out)] + extra,
-                       cwd=str(REPO), capture_output=True, text=True, timeout=120,
-                       env=dict(os.environ, PYTHONPATH=str(REPO)))
-    assert r.returncode != 0, "codegen accepted %s (%s): stdout %r" % (cid, path, r.stdout)
-    ok, missing = _msg_ok(r.stderr, path, words)
-    assert ok, "stderr %r does not name the file and %s" % (r.stderr, missing)
-    assert "Traceback" not in r.stderr, r.stderr
+def test_cli_error(case, cli_runs):
+    cid, _, _, _, words, _ = case
+    path, out, rc, stdout, stderr = cli_runs[cid]
+    assert rc != 0, "codegen accepted %s (%s): stdout %r" % (cid, path, stdout)
+    ok, missing = _msg_ok(stderr, path, words)
+    assert ok, "stderr %r does not name the file and %s" % (stderr, missing)
+    assert "Traceback" not in stderr, stderr
     assert not (out / "bad.c").exists()
 
 
@@ -172,16 +197,23 @@ def test_good_model_is_accepted(tmp_path):
 
 
 @pytest.mark.parametrize("cid,text,word", INVALID, ids=[c[0] for c in INVALID])
-def test_mujoco_rejects_so_codegen_rejects(cid, text, word, tmp_path):
+def test_mujoco_rejects_so_codegen_rejects(cid, text, word, tmp_path, cli_runs):
+    """MuJoCo 2.2 rejects the file; so do the CLI (exit != 0, message naming the file and the
+    offending word, no traceback, no output) and arms.load (ModelError, same message)."""
     import mj22
+    from armctl import arms
+    from codegen.sources import ModelError
     path = tmp_path / "m.xml"
     path.write_text(text)
     with pytest.raises(mj22.MjError):
         mj22.Model(str(path))
-    r = subprocess.run([sys.executable, "-m", "codegen", str(path), "--name", "bad", "--out", str(tmp_path / "out")],
-                       cwd=str(REPO), capture_output=True, text=True, timeout=120,
-                       env=dict(os.environ, PYTHONPATH=str(REPO)))
-    assert r.returncode != 0, "codegen accepted %s, which MuJoCo 2.2 rejects" % cid
-    ok, missing = _msg_ok(r.stderr, path, [word])
-    assert ok, "stderr %r does not name the file and %s" % (r.stderr, missing)
-    assert "Traceback" not in r.stderr, r.stderr
+    cpath, out, rc, _, stderr = cli_runs["invalid:" + cid]
+    assert rc != 0, "codegen accepted %s, which MuJoCo 2.2 rejects" % cid
+    ok, missing = _msg_ok(stderr, cpath, [word])
+    assert ok, "stderr %r does not name the file and %s" % (stderr, missing)
+    assert "Traceback" not in stderr, stderr
+    assert not (out / "bad.c").exists()
+    with pytest.raises(ModelError) as ei:
+        arms.load(str(path))
+    ok, missing = _msg_ok(str(ei.value), path, [word])
+    assert ok, "message %r does not name the file and %s" % (str(ei.value), missing)

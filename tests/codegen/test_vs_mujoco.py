@@ -178,6 +178,8 @@ def test_random_arms_cover_every_form():
              "multi_joint_body", "side_ball_joint"} | {"actuator:%d" % k for k in range(5)}
     assert not need - feats, need - feats
     assert len({s for s in feats if s.startswith("eulerseq:")}) >= 6
+    assert len({s for s in feats if s.startswith("euler_with_eulerseq:")}) >= 6  # euler really read with them
+    assert {"angle_used:degree", "angle_used:radian"} <= feats  # angles written in both units
     ndofs = {randarm._Arm(s).ndof for s in RANDOM_SEEDS}
     assert ndofs == set(range(2, 9))
     # deterministic

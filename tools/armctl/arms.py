@@ -42,12 +42,16 @@ MODELS = REPO / "sim" / "models"
 KINDS = ("body", "com", "joint", "site")
 
 _dp = ctypes.POINTER(ctypes.c_double)
-_TF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, ctypes.c_int, _dp)
-_JF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, ctypes.c_int, _dp, _dp)
-_DJF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, _dp, ctypes.c_int, _dp, _dp)
-_MF = ctypes.CFUNCTYPE(None, _dp, _dp)
-_CF = ctypes.CFUNCTYPE(None, _dp, _dp, _dp)
-_OF = ctypes.CFUNCTYPE(ctypes.c_int, _dp, _dp, ctypes.c_int, _dp, _dp, _dp, _dp, _dp, _dp)
+# The functions' double * arguments are declared void * (same ABI) and get the
+# array's address as an int: a.ctypes.data is 1 us cheaper per argument than
+# a.ctypes.data_as(POINTER(c_double)), which was a third of a call's cost.
+_vp = ctypes.c_void_p
+_TF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp)
+_JF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp, _vp)
+_DJF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp)
+_MF = ctypes.CFUNCTYPE(None, _vp, _vp)
+_CF = ctypes.CFUNCTYPE(None, _vp, _vp, _vp)
+_OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp, _vp, _vp)
 
 
 class _Model(ctypes.Structure):
@@ -144,13 +148,14 @@ def _vec(x, n, what):
     a = np.ascontiguousarray(np.asarray(x, dtype=np.float64).reshape(-1))
     if a.size != n:
         raise ValueError("%s has %d elements, the arm needs %d" % (what, a.size, n))
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ValueError("%s has non-finite entries at %s: %s" % (what, np.flatnonzero(~np.isfinite(a)).tolist(), a))
     return a
 
 
 def _ptr(a):
-    return a.ctypes.data_as(_dp)
+    """Address of a contiguous float64 array, for the void * arguments above (a must outlive the call)."""
+    return a.ctypes.data
 
 
 class Arm:
