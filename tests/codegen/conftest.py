@@ -52,10 +52,34 @@ def randarm_dir(tmp_path_factory):
 _cases = {}
 
 
+def _prebuild(paths, jobs=2):
+    """Generate and compile arms into the session cache in `jobs` processes at once.
+
+    The random arms are not prebuilt by make; loading them one by one on first
+    use keeps one of the two cores idle for ~1 s an arm. A failure here is
+    ignored: the test's own arms.load then reports it."""
+    import subprocess
+    env = dict(os.environ)
+    if "path" in cgcases._FAST_CC:
+        env["CC"] = cgcases._FAST_CC["path"]
+    code = "import sys\nfrom armctl import arms\narms.load(sys.argv[1])\n"
+    pending, running = list(paths), []
+    while pending or running:
+        while pending and len(running) < jobs:
+            running.append(subprocess.Popen([sys.executable, "-c", code, str(pending.pop(0))], env=env,
+                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        running.pop(0).wait(timeout=600)
+
+
 @pytest.fixture(scope="session")
 def case_for(randarm_dir):
-    """case_for(arm_id) -> Case, built once per session per arm."""
+    """case_for(arm_id) -> Case, built once per session per arm (all random arms compiled
+    together, two at a time, the first time one is asked for)."""
     def get(arm_id):
+        if arm_id.startswith("rand") and "randoms" not in _cases:
+            _cases["randoms"] = True
+            _prebuild([cgcases.model_path("rand%d" % s, randarm_dir) for s in cgcases.RANDOM_SEEDS
+                       if "rand%d" % s not in _cases])
         if arm_id not in _cases:
             p = cgcases.model_path(arm_id, randarm_dir)
             if not p.exists():
