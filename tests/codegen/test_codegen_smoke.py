@@ -460,3 +460,27 @@ def test_make_regenerates_only_on_model_or_generator_change(tmp_path):
     for src in gen_srcs:
         assert regenerated(src) == set(arms_), src
     assert regenerated("README.md", "sim/models/README.md", "tools/armctl/arms.py") == set()
+
+
+def test_cli_shared_progress_and_ee(tmp_path):
+    """`python -m codegen MODEL --name N --out D --shared --ee SITE`: one progress line per
+    function on stderr, D/N.h, D/N.c and a loadable D/libN.so whose descriptor is N_model with
+    the chosen EE; its dynamics equal arms.load's for the same file."""
+    import ctypes
+    out = tmp_path / "out"
+    r = subprocess.run([PY, "-m", "codegen", str(BRANCHY), "--name", "br", "--out", str(out), "--shared",
+                        "--ee", "mid"], cwd=REPO, capture_output=True, text=True, check=True)
+    for fn in ("model", "T", "J", "M", "g", "Cdq", "dJ", "C", "osc_terms", "cc -shared", "done"):
+        assert any(ln.startswith("codegen: br %s " % fn) for ln in r.stderr.splitlines()), (fn, r.stderr)
+    assert sorted(p.name for p in out.iterdir()) == ["br.c", "br.h", "libbr.so"]
+    lib = ctypes.CDLL(str(out / "libbr.so"))
+    mine = arms.Arm(lib, "br", str(BRANCHY), "mid")
+    ref = arms.load(str(BRANCHY))
+    assert mine.ee_frame == "mid" and ref.ee_frame == "EE" and mine.frames == ref.frames
+    q = np.array([0.2, 0.01, -0.4])
+    np.testing.assert_array_equal(mine.M(q), ref.M(q))
+    np.testing.assert_array_equal(mine.T("mid", q), ref.T("mid", q))
+    assert arms.load(str(BRANCHY), ee="mid").ee_frame == "mid"
+    r = subprocess.run([PY, "-m", "codegen", str(BRANCHY), "--out", str(tmp_path / "q"), "--quiet"],
+                       cwd=REPO, capture_output=True, text=True, check=True)
+    assert r.stderr == "" and sorted(p.name for p in (tmp_path / "q").iterdir()) == ["branchy.c", "branchy.h"]
