@@ -11,7 +11,8 @@ of 2..8 joints that exercises every MJCF construct codegen claims to support:
   `fullinertia` (positive definite, triangle inequality holds because the
   principal moments come from a positive second-moment distribution);
 - joints with random (unnormalised) axes, anchors `pos`, `ref`, some slide
-  joints, set directly or through `<default>` classes and `childclass`;
+  joints, set directly or through `<default>` classes (one nested in
+  another) and `childclass`;
 - welded bodies inside the chain, a chain body with two joints (every other
   arm), a side branch with its own hinge and a grandchild (with a ball
   joint in some arms) that codegen must lump at its reference pose, a rigid
@@ -152,6 +153,10 @@ class _Arm:
         elif how == 1 and not in_childclass:
             attrs += ' class="hA"'
             self.features.add("joint:class")
+        elif how == 1:
+            # nested class hBr (inside hB): axis and type from hB, ref from hBr (unless set above)
+            attrs += ' class="hBr"'
+            self.features.add("joint:nested_class")
         elif in_childclass:
             # type and axis inherited from the body's childclass (hB)
             self.features.add("joint:childclass")
@@ -210,6 +215,7 @@ class _Arm:
         out.append('    <default class="hB">\n')
         out.append('      <joint type="hinge" axis="%s"/>\n' % _fmt(self.class_axis["hB"]))
         out.append('      <geom rgba="0.8 0.4 0.2 1"/>\n')
+        out.append('      <default class="hBr"><joint ref="%.17g"/></default>\n' % self._ang(0.3 + 0.05 * self.seed))
         out.append("    </default>\n")
         out.append("  </default>\n")
         out.append("  <worldbody>\n")
