@@ -205,7 +205,18 @@ class _Reader:
             self.fail(el, f"attribute {key}=\"{attrs[key]}\" is not a list of numbers")
         if n is not None and len(v) != n:
             self.fail(el, f"attribute {key}=\"{attrs[key]}\" needs {n} numbers")
+        if not all(math.isfinite(x) for x in v):
+            self.fail(el, f"attribute {key}=\"{attrs[key]}\" is not finite")
         return v
+
+    def num(self, el, key, attrs, default):
+        """The first number of attribute `key` (default if absent); ModelError if not numeric."""
+        if key not in attrs:
+            return default
+        v = self.floats(el, key, None, attrs)
+        if not v:
+            self.fail(el, f"attribute {key}=\"{attrs[key]}\" needs a number")
+        return v[0]
 
     def check_attrs(self, el):
         allowed = _ATTRS.get(el.tag)
@@ -423,7 +434,7 @@ def parse(text, source, ee="EE", name=None):
         if "mass" not in a:
             r.fail(iel, "needs mass")
         pos = r.floats(iel, "pos", 3, a)
-        mass = float(a["mass"])
+        mass = r.num(iel, "mass", a, 0.0)
         if mass < 0:
             r.fail(iel, "negative mass")
         q = r.orientation(iel, a)
@@ -488,8 +499,8 @@ def parse(text, source, ee="EE", name=None):
             if el.tag in ("motor", "general") and not affine and "ctrlrange" in a and \
                     _is_true(a.get("ctrllimited"), True, r.autolimits):
                 cr = r.floats(el, "ctrlrange", 2, a)
-                gear = float(a.get("gear", "1").split()[0])
-                gain = float(a.get("gainprm", "1").split()[0]) if el.tag == "general" else 1.0
+                gear = r.num(el, "gear", a, 1.0)
+                gain = r.num(el, "gainprm", a, 1.0) if el.tag == "general" else 1.0
                 lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear) * abs(gain))
             tau[jn] = tau.get(jn, 0.0) + lim
 
@@ -517,7 +528,7 @@ def parse(text, source, ee="EE", name=None):
                 r.fail(jel, "axis has zero norm")
             axis = tuple(x / na for x in axis)
             jpos = r.floats(jel, "pos", 3, ja) if "pos" in ja else (0.0, 0.0, 0.0)
-            ref = float(ja.get("ref", "0"))
+            ref = r.num(jel, "ref", ja, 0.0)
             rng = r.floats(jel, "range", 2, ja) if "range" in ja else (0.0, 0.0)
             if jt == "hinge":
                 ref = r.angle(ref)
@@ -529,11 +540,11 @@ def parse(text, source, ee="EE", name=None):
             if limited and rng[0] >= rng[1]:
                 r.fail(jel, "limited joint needs range lo < hi")
             for bad in ("stiffness",):
-                if float(ja.get(bad, "0")) != 0:
+                if r.num(jel, bad, ja, 0.0) != 0:
                     r.fail(jel, f"{bad}=\"{ja[bad]}\" on a chain joint is not supported "
                            "(a spring is not part of M, g or C)")
             joints.append(Joint(jname, jt, axis, jpos, ref, limited, rng,
-                                float(ja.get("armature", "0")), float(ja.get("damping", "0")),
+                                r.num(jel, "armature", ja, 0.0), r.num(jel, "damping", ja, 0.0),
                                 tau.get(jname, float("inf"))))
         if joints:
             moving = True

@@ -95,6 +95,14 @@ INVALID = [
         "j2": _J2, "site": GOOD_SITE}), "quat"),
     ("duplicate_joint_name", _model(j2=_J2.replace('name="j2"', 'name="j1"')), "joint"),
     ("bad_number", _model(j2=_J2.replace('axis="0 1 0"', 'axis="0 1 zero"')), "axis"),
+    ("bad_mass_number", _model(body=ARM_BODY.replace('mass="1" ' + _I2, 'mass="1kg" ' + _I2) % {
+        "j2": _J2, "site": GOOD_SITE}), "mass"),
+    ("nan_mass", _model(body=ARM_BODY.replace('mass="1" ' + _I2, 'mass="nan" ' + _I2) % {
+        "j2": _J2, "site": GOOD_SITE}), "finite"),
+    ("bad_ref_number", _model(j2=_J2.replace("/>", ' ref="abc"/>')), "ref"),
+    ("bad_damping_number", _model(j2=_J2.replace("/>", ' damping="x"/>')), "damping"),
+    ("bad_gear_number", _model().replace("</worldbody>", '</worldbody>\n  <actuator><motor joint="j2" '
+                                          'ctrlrange="-1 1" ctrllimited="true" gear="two"/></actuator>'), "gear"),
     ("actuator_unknown_joint", _model().replace("</worldbody>", '</worldbody>\n  <actuator><motor joint="j3"/></actuator>'),
      "j3"),
 ]
