@@ -484,3 +484,14 @@ def test_cli_shared_progress_and_ee(tmp_path):
     r = subprocess.run([PY, "-m", "codegen", str(BRANCHY), "--out", str(tmp_path / "q"), "--quiet"],
                        cwd=REPO, capture_output=True, text=True, check=True)
     assert r.stderr == "" and sorted(p.name for p in (tmp_path / "q").iterdir()) == ["branchy.c", "branchy.h"]
+
+
+def test_load_shipped_name_despite_directory_of_that_name(tmp_path, monkeypatch):
+    """arms.load("twojoint") means the shipped arm even where ./twojoint is a directory
+    (e.g. run from $BUILD/arms); a path that is not a file is a FileNotFoundError naming it."""
+    (tmp_path / "twojoint").mkdir()
+    monkeypatch.chdir(tmp_path)
+    arm = arms.load("twojoint")
+    assert arm.name == "twojoint" and arm.source == str(TWOJOINT)
+    with pytest.raises(FileNotFoundError, match="nosuch.*neither a shipped arm.*twojoint"):
+        arms.load("nosuch")

@@ -128,12 +128,12 @@ def load(name_or_path, ee="EE"):
     """An Arm for a shipped arm name (sim/models/NAME.xml) or any model file path."""
     s = str(name_or_path)
     p = pathlib.Path(s)
-    if not p.exists() and (MODELS / (s + ".xml")).exists() and os.sep not in s:
+    if not p.is_file() and (MODELS / (s + ".xml")).exists() and os.sep not in s:
         path = MODELS / (s + ".xml")
         name = s
         build_first = True
     else:
-        if not p.exists():
+        if not p.is_file():
             raise FileNotFoundError("armctl.arms.load: %s is neither a shipped arm (%s) nor a file"
                                     % (s, ", ".join(sorted(x.stem for x in MODELS.glob("*.xml")))))
         path = p.resolve()
