@@ -185,12 +185,19 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
         (!m->start_from_current && !armctl_la_all_finite(m->start_position, 3)))
         return reject(reason, ARMCTL_MSG_NONFINITE);
 
-    /* speeds */
-    if (!isfinite(m->max_velocity) || !isfinite(m->start_velocity) || !isfinite(m->target_velocity))
-        return reject(reason, ARMCTL_MSG_NONFINITE);
-    if (!(m->max_velocity > 0) || m->start_velocity < 0 || m->target_velocity < 0 ||
-        m->start_velocity > m->max_velocity || m->target_velocity > m->max_velocity)
-        return reject(reason, ARMCTL_MSG_RANGE);
+    /* speeds; max_angular_velocity only with an orientation (else unused).
+     * Whether the end speeds fit under the cruise limit it sets depends on
+     * the path's length and turn, so that is the planner's check. */
+    {
+        int angv = m->orient_repr != ARMLCM_PATH_REQUEST_T_ORIENT_NONE;
+        if (!isfinite(m->max_velocity) || !isfinite(m->start_velocity) ||
+            !isfinite(m->target_velocity) || (angv && !isfinite(m->max_angular_velocity)))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        if (!(m->max_velocity > 0) || m->start_velocity < 0 || m->target_velocity < 0 ||
+            m->start_velocity > m->max_velocity || m->target_velocity > m->max_velocity ||
+            (angv && m->max_angular_velocity < 0))
+            return reject(reason, ARMCTL_MSG_RANGE);
+    }
 
     /* position profile */
     switch (m->pos_profile) {

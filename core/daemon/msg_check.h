@@ -64,7 +64,8 @@ int armctl_msg_check_command(const armlcm_command_t *m, int ndof, int *reason);
  * -1..nframes-1) or JOINT (n as for state, q/dq finite). */
 int armctl_msg_check_target(const armlcm_target_t *m, int ndof, int nframes, int *reason);
 /* PATH: as TARGET for mask/frame/orientation; 0 < max_velocity, start and
- * target velocity in [0, max]; profile ids and their parameters; a > 0, dt > 0;
+ * target velocity in [0, max], with an orientation max_angular_velocity
+ * finite and >= 0 (0 = no limit); profile ids and their parameters; a > 0, dt > 0;
  * and the profiles build (armctl_msg_path_profiles), else ARMCTL_MSG_RANGE. */
 int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, int *reason);
 /* The planner's position and velocity profiles a PATH asks for, from the

@@ -16,6 +16,9 @@
  *      (I = integral of the shape). The cruise speed is the largest vc <= max
  *      with d_up(vc) + d_down(vc) <= L, from the quadratic
  *      2I vc^2 + (1-2I)(v0+v1) vc + (I-1)(v0^2+v1^2) - a L = 0.
+ *      An angular limit lowers max first: the slerp angle is theta s / L,
+ *      so omega = (theta / L) v and vc <= wmax L / theta bounds |omega| by
+ *      wmax over the whole path (the speed never exceeds vc).
  * Sampling at time t evaluates the schedule in closed form (arc length s(t),
  * speed v(t)), finds the polyline segment containing s by bisection, and
  * SLERPs the orientation by f = s/L. Rows sit at k dt, except the last,
@@ -219,8 +222,12 @@ static int plan(armctl_path *p, const armctl_path_request *req)
         return fail(p, "start_velocity", ARMCTL_ENONFINITE);
     if (!isfinite(req->target_velocity))
         return fail(p, "target_velocity", ARMCTL_ENONFINITE);
+    if (!isfinite(req->max_angular_velocity))
+        return fail(p, "max_angular_velocity", ARMCTL_ENONFINITE);
     if (!(req->max_velocity > 0.0))
         return fail(p, "max_velocity", ARMCTL_EINVAL);
+    if (req->max_angular_velocity < 0.0)
+        return fail(p, "max_angular_velocity", ARMCTL_EINVAL);
     if ((rc = check_speed(p, "start_velocity", req->start_velocity, req->max_velocity)))
         return rc;
     if ((rc = check_speed(p, "target_velocity", req->target_velocity, req->max_velocity)))
@@ -285,6 +292,24 @@ static int plan(armctl_path *p, const armctl_path_request *req)
     const armctl_path_vel_profile *vp = &p->vel;
     double a = vp->acceleration, I = vp->shape_mean, L = p->D;
     double v0 = req->start_velocity, v1 = req->target_velocity, vmax = req->max_velocity;
+    const char *vmax_arg = "max_velocity";   /* the limit that set vmax (v_eff) */
+    if (req->max_angular_velocity > 0.0 && p->has_orient && p->theta > 0.0) {
+        /* omega = (theta / L) v on a position path; a pure re-orientation's
+         * schedule is already in rad/s. Left alone unless it binds, so a
+         * non-binding limit gives the very same plan. */
+        double w = req->max_angular_velocity;
+        double vw = p->pure_rot ? w : w * (L / p->theta);
+        if (vw < vmax) {
+            vmax = vw;
+            vmax_arg = "max_angular_velocity";
+        }
+        if (!(vmax > 0.0))   /* w L / theta underflowed */
+            return fail(p, "max_angular_velocity", ARMCTL_ERANGE);
+        if ((rc = check_speed(p, "start_velocity", v0, vmax)))
+            return rc;
+        if ((rc = check_speed(p, "target_velocity", v1, vmax)))
+            return rc;
+    }
     double vlow = v0 > v1 ? v0 : v1;   /* the cruise can't be below either end speed */
     double dmin = armctl_path_vel_ramp_distance(vp, v0, vlow) + armctl_path_vel_ramp_distance(vp, vlow, v1);
     if (dmin > L * (1.0 + 1e-12))
@@ -313,7 +338,7 @@ static int plan(armctl_path *p, const armctl_path_request *req)
     p->T_total = p->T_up + p->T_c + p->T_down;
     double steps = p->T_total / vp->dt;
     if (!(steps < 2147483000.0))
-        return fail(p, "max_velocity", ARMCTL_ESIZE);   /* more rows than an int counts */
+        return fail(p, vmax_arg, ARMCTL_ESIZE);   /* more rows than an int counts */
     p->K = (int)ceil(steps - 1e-9);
     if (p->K < 1)
         p->K = 1;

@@ -442,3 +442,111 @@ def test_plot_saves_file(tmp_path, monkeypatch):
                                  target_orientation=[0, 0, 1], plot=True)
     assert (tmp_path / "path_planner.png").stat().st_size > 10000
     assert path.shape[1] == 12
+
+
+# ---- angular speed limit ---------------------------------------------------
+
+def test_angular_limit_short_turn():
+    """90 degrees over 1 mm / 1 um: ~55 / ~1666 rad/s without the limit, <= 1 with it."""
+    for dist, unlimited in ((1e-3, 50), (1e-6, 1500)):
+        planner = PathPlanner(pp.Linear(), vp.Gaussian(dt=DT, acceleration=1))
+        kw = dict(start_orientation=[0, 0, 0], target_orientation=[0, 0, math.pi / 2])
+        path = planner.generate_path([0, 0, 0], [dist, 0, 0], 1.0, **kw)
+        assert np.linalg.norm(path[:, 9:12], axis=1).max() > unlimited
+        path = planner.generate_path([0, 0, 0], [dist, 0, 0], 1.0, max_angular_velocity=1.0, **kw)
+        w = np.linalg.norm(path[:, 9:12], axis=1)
+        assert w.max() <= 1.0 + 1e-9 and w.max() == pytest.approx(1.0, abs=1e-12)
+        assert planner.chosen_max_velocity == pytest.approx(dist / (math.pi / 2), rel=1e-12)
+        assert planner.time_to_converge >= math.pi / 2
+        assert path[-1, 0] == dist and path[-1, 8] == pytest.approx(math.pi / 2, abs=1e-12)
+
+
+def small_move_big_turn_cases(n, seed):
+    rng = np.random.default_rng(seed)
+    names = list(pos_profiles())
+    for i in range(n):
+        start = rng.uniform(-0.5, 0.5, 3)
+        d = rng.normal(size=3)
+        dist = 10 ** rng.uniform(-6, -2)                      # 1 um .. 10 mm
+        target = start + dist * d / np.linalg.norm(d)
+        R0 = Rotation.random(random_state=rng.integers(1 << 30))
+        angle = rng.uniform(0.5, math.pi - 1e-3)
+        ax = rng.normal(size=3)
+        R1 = Rotation.from_rotvec(angle * ax / np.linalg.norm(ax)) * R0
+        w = rng.uniform(0.2, 5.0)
+        vlim = 0.5 * w * dist / angle                           # under the cruise limit
+        v0, v1 = [(0, 0), (vlim, 0), (0, vlim), (0.7 * vlim, 0.7 * vlim)][i % 4]
+        yield (names[i % len(names)], i % 2 == 0, i % 3 == 0, start, target, R0, R1, angle, w,
+               rng.uniform(0.2, 2.0), v0, v1)
+
+
+@pytest.mark.parametrize("case", list(small_move_big_turn_cases(40, 11)), ids=lambda c: c[0])
+def test_angular_limit_random(case):
+    name, gaussian, quat, start, target, R0, R1, angle, w, vmax, v0, v1 = case
+    vel = vp.Gaussian(dt=DT, acceleration=1.5) if gaussian else vp.Linear(dt=DT, acceleration=1.5)
+    planner = PathPlanner(pos_profiles()[name], vel)
+    if quat:
+        o0, o1 = (np.roll(R.as_quat(), 1) for R in (R0, R1))   # scipy x y z w -> w x y z
+    else:
+        o0, o1 = R0.as_euler("XYZ"), R1.as_euler("XYZ")      # rxyz
+    kw = dict(start_orientation=o0, target_orientation=o1, start_velocity=v0, target_velocity=v1)
+    free = planner.generate_path(start, target, vmax, **kw).copy()
+    assert np.linalg.norm(free[:, 9:12], axis=1).max() > w   # the limit binds in every case
+    path = planner.generate_path(start, target, vmax, max_angular_velocity=w, **kw)
+    assert np.linalg.norm(path[:, 9:12], axis=1).max() <= w + 1e-9
+    ts = np.random.default_rng(len(path)).uniform(0, planner.time_to_converge, 50)
+    assert max(np.linalg.norm(planner.sample(t)[9:12]) for t in ts) <= w + 1e-9
+    # independently of the omega columns: the rotation between rows over the time step
+    R = rot_euler(path)
+    step = (R[1:] * R[:-1].inv()).magnitude() / np.diff(planner.times)
+    assert step.max() <= w * (1 + 1e-6)
+    assert planner.chosen_max_velocity < vmax
+    assert np.abs(path[-1, :3] - target).max() <= 1e-12
+    assert (R[-1] * R1.inv()).magnitude() < 1e-9
+    qe = planner.sample_quaternion(planner.time_to_converge)
+    assert (Rotation.from_quat(qe[[1, 2, 3, 0]]) * R1.inv()).magnitude() < 1e-9
+    assert np.linalg.norm(path[0, 3:6]) == pytest.approx(v0, abs=1e-12)
+    assert np.linalg.norm(path[-1, 3:6]) == pytest.approx(v1, abs=1e-12)
+
+
+def test_angular_limit_not_binding_is_bit_identical():
+    planner = PathPlanner(pp.Ellipse(horz_stretch=0.3), vp.Gaussian(dt=DT, acceleration=1))
+    cases = [  # (start, target, orientations, limits that do not bind)
+        ([0, 0, 0], [0.3, 0.4, 0], ([0, 0, 0], [0, 0.1, 0]), (None, 0, 1.0, 6.0, 1e300)),
+        ([0.1, 0, 0], [0.1, 0, 0], ([0, 0, 0], [0, 0, 1.0]), (None, 0, 1.0, 2.0)),   # pure: w >= max
+        ([0, 0, 0], [0, 0, 1e-4], ([0.7, 0, 0], [0.7, 0, 0]), (None, 0, 1e-6)),       # no turn
+        ([0, 0, 0], [0, 0, 1e-4], None, (None, 0, 1e-6)),                              # no orientation
+    ]
+    for start, target, orient, limits in cases:
+        kw = {} if orient is None else dict(start_orientation=orient[0], target_orientation=orient[1])
+        ref = planner.generate_path(start, target, 1.0, **kw).copy()
+        for w in limits:
+            path = planner.generate_path(start, target, 1.0, max_angular_velocity=w, **kw)
+            assert path.shape == ref.shape and np.array_equal(path, ref)
+            assert path.tobytes() == ref.tobytes()
+
+
+def test_angular_limit_bad_input():
+    planner = PathPlanner(pp.Linear(), vp.Gaussian(dt=DT, acceleration=1))
+    kw = dict(start_orientation=[0, 0, 0], target_orientation=[0, 0, math.pi / 2])
+    path = planner.generate_path([0, 0, 0], [1e-3, 0, 0], 1.0, **kw).copy()
+    for bad in (-1, -1e-300, np.nan, np.inf, -np.inf, "fast", [1, 2]):
+        for o in (kw, {}):
+            with pytest.raises(ValueError, match=r"^max_angular_velocity: "):
+                planner.generate_path([0, 0, 0], [1e-3, 0, 0], 1.0, max_angular_velocity=bad, **o)
+    # end speeds above the lowered cruise limit w L / theta (though below max_velocity)
+    veff = 1e-3 / (math.pi / 2)
+    for name in ("start_velocity", "target_velocity"):
+        with pytest.raises(ValueError, match=rf"^{name}: .*ERANGE"):
+            planner.generate_path([0, 0, 0], [1e-3, 0, 0], 1.0, max_angular_velocity=1.0,
+                                  **{name: 1.01 * veff}, **kw)
+    np.testing.assert_array_equal(planner.path, path)   # the running plan is kept
+    planner.generate_path([0, 0, 0], [1e-3, 0, 0], 1.0, max_angular_velocity=1.0,
+                          start_velocity=0.99 * veff, target_velocity=0.99 * veff, **kw)
+    # pure re-orientation: the limit caps max_velocity, both rad/s
+    p = [0.1, 0.2, 0.3]
+    with pytest.raises(ValueError, match=r"^start_velocity: .*ERANGE"):
+        planner.generate_path(p, p, 2.0, max_angular_velocity=0.5, start_velocity=0.6, **kw)
+    path = planner.generate_path(p, p, 2.0, max_angular_velocity=0.5, start_velocity=0.4, **kw)
+    assert planner.chosen_max_velocity == 0.5
+    assert np.linalg.norm(path[:, 9:12], axis=1).max() <= 0.5 + 1e-9

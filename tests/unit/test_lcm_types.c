@@ -598,6 +598,28 @@ static void test_check_path_request(void **state)
     CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
     p.max_velocity = NAN;
     CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    /* max_angular_velocity: finite and >= 0 (0 = no limit), only with an orientation */
+    p = good_path();
+    p.orient_repr = ARMLCM_PATH_REQUEST_T_ORIENT_EULER;
+    p.ctrlr_dof[5] = 1;
+    p.euler_axes = 22;
+    p.target_euler[2] = 1.5;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.max_angular_velocity = 0.5;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.max_angular_velocity = 1e3;   /* any positive limit, however loose */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.max_angular_velocity = -0.1;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.max_angular_velocity = NAN;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    p.max_angular_velocity = INFINITY;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    p.orient_repr = ARMLCM_PATH_REQUEST_T_ORIENT_NONE;   /* unused without an orientation */
+    p.ctrlr_dof[5] = 0;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.max_angular_velocity = -1.0;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
     p = good_path();
     p.start_position[0] = NAN;
     CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);

@@ -446,6 +446,272 @@ static void test_sample_matches_next_and_write(void **state)
     assert_true(dist3(x, r.target_position) < 2e-3);
 }
 
+/* ---- angular speed limit --------------------------------------------- */
+
+/* Deterministic uniform in [0, 1) (xorshift64*), so the random cases repeat. */
+static double urand(unsigned long long *st)
+{
+    *st ^= *st >> 12;
+    *st ^= *st << 25;
+    *st ^= *st >> 27;
+    return (double)((*st * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
+}
+
+/* Stream the whole plan from row 0; returns the peak |omega| (columns 9..11)
+ * and leaves the last row in last. */
+static double stream_peak_omega(armctl_path *p, double last[12])
+{
+    double peak = 0.0;
+    armctl_path_reset(p);
+    for (int k = 0; k < armctl_path_n_timesteps(p); k++) {
+        assert_int_equal(armctl_path_next(p, last), ARMCTL_OK);
+        double w = sqrt(last[9] * last[9] + last[10] * last[10] + last[11] * last[11]);
+        peak = w > peak ? w : peak;
+    }
+    return peak;
+}
+
+/* A 1 mm move with a 90 degree turn: today's ~55 rad/s, and the limit. */
+static void set_short_turn(armctl_path_request *r, double dist)
+{
+    armctl_path_request_default(r);
+    r->target_position[0] = dist;
+    r->orientation = ARMCTL_PATH_ORIENT_EULER;
+    r->target_orientation[2] = 1.5707963267948966;
+}
+
+static void test_angular_limit_short_turn(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    double last[12];
+    make_planner(&p, 1, NULL);
+    set_short_turn(&r, 1e-3);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    double before = stream_peak_omega(&p, last);
+    assert_true(before > 50.0);   /* the review's finding: ~55 rad/s */
+    r.max_angular_velocity = 1.0;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    double after = stream_peak_omega(&p, last);
+    assert_true(after <= 1.0 + 1e-9);
+    assert_near(after, 1.0, 1e-12);   /* it cruises at the limit */
+    assert_near(armctl_path_cruise_velocity(&p), 1e-3 / 1.5707963267948966, 1e-15);
+    assert_true(last[0] == 1e-3 && last[1] == 0.0 && last[2] == 0.0);
+    assert_near(last[8], 1.5707963267948966, 1e-12);
+    /* turning pi/2 at <= 1 rad/s takes at least pi/2 s */
+    assert_true(armctl_path_time_to_converge(&p) >= 1.5707963267948966);
+}
+
+/* Many small moves with large turns, over three shapes, two ramps, Euler and
+ * quaternion input and nonzero end speeds: |omega| never exceeds the limit
+ * and the path still ends exactly on the target. */
+static void test_angular_limit_random(void **state)
+{
+    (void)state;
+    unsigned long long st = 0x9E3779B97F4A7C15ULL;
+    const double cyc[3] = { 1.0, 2.0, 1.0 };
+    int binding = 0;
+    const int ncases = 200;
+    for (int c = 0; c < ncases; c++) {
+        armctl_path p;
+        armctl_path_pos_profile pos;
+        armctl_path_vel_profile vel;
+        armctl_path_request r;
+        double last[12], q0[4], q1[4], qr[4], ax[3], qe[4];
+        if (c % 3 == 0)
+            assert_int_equal(armctl_path_pos_linear(&pos, 10), ARMCTL_OK);
+        else if (c % 3 == 1)
+            assert_int_equal(armctl_path_pos_ellipse(&pos, 0.3, "xy", 200), ARMCTL_OK);
+        else
+            assert_int_equal(armctl_path_pos_sin(&pos, "y", cyc, 300), ARMCTL_OK);
+        if (c % 2)
+            assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, 0.5 + 2.0 * urand(&st), 3.0), ARMCTL_OK);
+        else
+            assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, 0.5 + 2.0 * urand(&st)), ARMCTL_OK);
+        assert_int_equal(armctl_path_init(&p, &pos, &vel, c % 4 ? "rxyz" : "szyx", mem_, sizeof mem_),
+                         ARMCTL_OK);
+
+        armctl_path_request_default(&r);
+        double dir[3], dn = 0.0;
+        for (int i = 0; i < 3; i++) {
+            dir[i] = urand(&st) - 0.5;
+            dn += dir[i] * dir[i];
+        }
+        dn = sqrt(dn);
+        double dist = pow(10.0, -6.0 + 4.0 * urand(&st));   /* 1 um .. 10 mm */
+        for (int i = 0; i < 3; i++) {
+            r.start_position[i] = urand(&st) - 0.5;
+            r.target_position[i] = r.start_position[i] + dist * dir[i] / dn;
+        }
+        /* random start (Shoemake), then a turn of 0.5 .. pi - 1e-3 rad about a random axis */
+        double u1 = urand(&st), u2 = 2.0 * 3.14159265358979323846 * urand(&st),
+               u3 = 2.0 * 3.14159265358979323846 * urand(&st);
+        q0[0] = sqrt(u1) * cos(u3);
+        q0[1] = sqrt(1.0 - u1) * sin(u2);
+        q0[2] = sqrt(1.0 - u1) * cos(u2);
+        q0[3] = sqrt(u1) * sin(u3);
+        for (int i = 0; i < 3; i++)
+            ax[i] = urand(&st) - 0.5;
+        double angle = 0.5 + (3.14159265358979323846 - 0.5 - 1e-3) * urand(&st);
+        assert_int_equal(armctl_rot_quat_from_axis_angle(ax, angle, qr), ARMCTL_OK);
+        armctl_rot_quat_mul(qr, q0, q1);
+        if (c % 2) {
+            r.orientation = ARMCTL_PATH_ORIENT_QUAT;
+            memcpy(r.start_orientation, q0, sizeof q0);
+            memcpy(r.target_orientation, q1, sizeof q1);
+        } else {
+            r.orientation = ARMCTL_PATH_ORIENT_EULER;
+            assert_int_equal(armctl_rot_quat_to_euler(q0, p.axes, r.start_orientation), ARMCTL_OK);
+            assert_int_equal(armctl_rot_quat_to_euler(q1, p.axes, r.target_orientation), ARMCTL_OK);
+        }
+        const double w = 0.2 + 4.8 * urand(&st);
+        r.max_velocity = 0.2 + 1.8 * urand(&st);
+        /* end speeds under the cruise limit (the arc is at least dist long) */
+        double vlim = 0.5 * w * dist / angle;
+        if (c % 5 == 1)
+            r.start_velocity = vlim;
+        if (c % 5 == 2)
+            r.target_velocity = vlim;
+        if (c % 5 == 3)
+            r.start_velocity = r.target_velocity = 0.7 * vlim;
+
+        assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+        double unlimited = stream_peak_omega(&p, last);
+        r.max_angular_velocity = w;
+        assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+        const double L = p.D, theta = p.theta;
+        double peak = stream_peak_omega(&p, last);
+        if (unlimited > w * (1.0 + 1e-9))
+            binding++;
+        if (!(peak <= w + 1e-9))
+            fail_msg("case %d: peak |omega| %.17g > limit %.17g (dist %g, turn %g)", c, peak, w, dist, angle);
+        assert_true(armctl_path_cruise_velocity(&p) <= w * L / theta * (1.0 + 1e-15));
+        /* between the rows too: where the cruise starts and ends, and at random times */
+        const double T = armctl_path_time_to_converge(&p);
+        double row[12];
+        for (int j = 0; j < 20; j++) {
+            double t = j == 0 ? p.T_up : j == 1 ? p.T_up + p.T_c : T * urand(&st);
+            assert_int_equal(armctl_path_sample(&p, t, row), ARMCTL_OK);
+            assert_true(sqrt(row[9] * row[9] + row[10] * row[10] + row[11] * row[11]) <= w + 1e-9);
+        }
+        /* exactly on target */
+        if (!(dist3(last, r.target_position) <= 1e-12))
+            fail_msg("case %d: end %.3g from the target", c, dist3(last, r.target_position));
+        assert_int_equal(armctl_path_sample_quat(&p, T, qe), ARMCTL_OK);
+        assert_true(armctl_rot_quat_angle(qe, q1) < 1e-9);
+        assert_int_equal(armctl_rot_euler_to_quat(last + 6, p.axes, qe), ARMCTL_OK);
+        assert_true(armctl_rot_quat_angle(qe, q1) < 1e-9);
+    }
+    assert_true(binding >= ncases * 9 / 10);   /* the cases do exercise the limit */
+}
+
+/* A limit that does not bind changes nothing, bit for bit. */
+static void test_angular_limit_not_binding(void **state)
+{
+    (void)state;
+    static double a[4000 * 12], b[4000 * 12];
+    armctl_path p;
+    armctl_path_request r;
+    const double limits[] = { 1.0, 5.0 + 1e-12, 1e300 };
+    make_planner(&p, 1, NULL);
+    for (int c = 0; c < 4; c++) {
+        armctl_path_request_default(&r);
+        r.orientation = ARMCTL_PATH_ORIENT_EULER;
+        if (c == 0) {   /* 0.5 m, 0.1 rad: w L / theta = 5 w m/s > max_velocity 1 */
+            r.target_position[0] = 0.3;
+            r.target_position[1] = 0.4;
+            r.target_orientation[1] = 0.1;
+        } else if (c == 1) {   /* pure re-orientation: w >= max_velocity */
+            r.target_orientation[2] = 1.0;
+        } else if (c == 2) {   /* no rotation at all */
+            r.target_position[2] = 1e-4;
+            r.start_orientation[0] = r.target_orientation[0] = 0.7;
+        } else {   /* no orientation: ignored */
+            r.target_position[2] = 1e-4;
+            r.orientation = ARMCTL_PATH_ORIENT_NONE;
+        }
+        assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+        const int n = armctl_path_n_timesteps(&p), len = armctl_path_row_len(&p);
+        assert_true(n <= 4000);
+        assert_int_equal(armctl_path_write(&p, a, 4000), ARMCTL_OK);
+        double vc = armctl_path_cruise_velocity(&p);
+        for (int j = 0; j < 3; j++) {
+            r.max_angular_velocity = c >= 2 ? 1e-6 : limits[j];
+            assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+            assert_int_equal(armctl_path_n_timesteps(&p), n);
+            assert_true(armctl_path_cruise_velocity(&p) == vc);
+            assert_int_equal(armctl_path_write(&p, b, 4000), ARMCTL_OK);
+            assert_memory_equal(a, b, (size_t)n * len * sizeof(double));
+        }
+    }
+}
+
+static void test_angular_limit_bad_input(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    double last[12];
+    make_planner(&p, 1, NULL);
+    set_short_turn(&r, 1e-3);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    const int n = armctl_path_n_timesteps(&p);
+
+    /* bad values, with and without an orientation; the plan is kept */
+    const double bad[] = { NAN, INFINITY, -INFINITY, -1.0, -1e-300 };
+    const int want[] = { ARMCTL_ENONFINITE, ARMCTL_ENONFINITE, ARMCTL_ENONFINITE, ARMCTL_EINVAL,
+                         ARMCTL_EINVAL };
+    for (int o = 0; o < 2; o++)
+        for (int i = 0; i < 5; i++) {
+            armctl_path_request b = r;
+            b.orientation = o ? ARMCTL_PATH_ORIENT_NONE : ARMCTL_PATH_ORIENT_EULER;
+            b.max_angular_velocity = bad[i];
+            assert_int_equal(armctl_path_generate(&p, &b), want[i]);
+            assert_string_equal(armctl_path_err_arg(&p), "max_angular_velocity");
+            assert_int_equal(armctl_path_n_timesteps(&p), n);
+        }
+
+    /* end speeds above v_eff = w L / theta (below max_velocity, which used to be the check) */
+    const double veff = 1e-3 / 1.5707963267948966;
+    r.max_angular_velocity = 1.0;
+    r.start_velocity = 1.01 * veff;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(armctl_path_err_arg(&p), "start_velocity");
+    r.start_velocity = 0.0;
+    r.target_velocity = 1.01 * veff;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(armctl_path_err_arg(&p), "target_velocity");
+    assert_int_equal(armctl_path_n_timesteps(&p), n);
+    r.start_velocity = r.target_velocity = 0.99 * veff;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    assert_true(stream_peak_omega(&p, last) <= 1.0 + 1e-9);
+    assert_near(sqrt(last[3] * last[3] + last[4] * last[4] + last[5] * last[5]), 0.99 * veff, 1e-15);
+
+    /* a limit so low the path has more rows than an int counts, or underflows */
+    r.start_velocity = r.target_velocity = 0.0;
+    r.max_angular_velocity = 1e-300;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ESIZE);
+    assert_string_equal(armctl_path_err_arg(&p), "max_angular_velocity");
+    r.max_angular_velocity = 4.9406564584124654e-324;   /* w L / theta rounds to 0 */
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(armctl_path_err_arg(&p), "max_angular_velocity");
+
+    /* pure re-orientation: the limit caps max_velocity (both rad/s) */
+    set_short_turn(&r, 0.0);
+    r.max_velocity = 2.0;
+    r.max_angular_velocity = 0.5;
+    r.start_velocity = 0.6;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(armctl_path_err_arg(&p), "start_velocity");
+    r.start_velocity = 0.4;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    assert_true(p.pure_rot);
+    assert_true(armctl_path_cruise_velocity(&p) == 0.5);
+    assert_true(stream_peak_omega(&p, last) <= 0.5 + 1e-9);
+    assert_near(last[8], 1.5707963267948966, 1e-12);
+}
+
 static void test_no_allocation(void **state)
 {
     (void)state;
@@ -492,6 +758,10 @@ int main(void)
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_failed_generate_keeps_plan),
         cmocka_unit_test(test_sample_matches_next_and_write),
+        cmocka_unit_test(test_angular_limit_short_turn),
+        cmocka_unit_test(test_angular_limit_random),
+        cmocka_unit_test(test_angular_limit_not_binding),
+        cmocka_unit_test(test_angular_limit_bad_input),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests_name("path", tests, NULL, NULL);

@@ -19,6 +19,11 @@
  *   - a pure re-orientation (same position, different orientation) is a
  *     valid path: the schedule then runs over the rotation angle (rad) with
  *     max/start/target velocity read as angular speeds (rad/s);
+ *   - an optional angular speed limit (max_angular_velocity, off by default):
+ *     the slerp angle is linear in the arc length, so omega = (theta/L) v and
+ *     a short move with a large turn would spin as fast as the position path
+ *     is short (abr_control: 90 deg over 1 mm peaks at ~55 rad/s); the limit
+ *     lowers the cruise speed to max_angular_velocity L / theta instead;
  *   - nothing is allocated: the warped shape is sampled into a caller table
  *     (armctl_path_worksize bytes) and rows are produced on demand.
  * Trade-off: the shape is the polyline through n_sample_points samples (as
@@ -141,12 +146,21 @@ enum { ARMCTL_PATH_ORIENT_NONE = 0, ARMCTL_PATH_ORIENT_EULER, ARMCTL_PATH_ORIENT
 #define ARMCTL_PATH_MIN_DISTANCE 1e-9
 #define ARMCTL_PATH_MIN_ANGLE 1e-9
 
+/* Speed limits. v_eff, the cruise limit, is max_velocity, lowered when
+ * max_angular_velocity > 0 and the path turns by theta > 0:
+ *   position path:      v_eff = min(max_velocity, max_angular_velocity L / theta)
+ *                       (L = arc length), so |omega| <= max_angular_velocity;
+ *   pure re-orientation: v_eff = min(max_velocity, max_angular_velocity) (rad/s).
+ * Without orientation, or with max_angular_velocity 0, v_eff = max_velocity.
+ * The limit is on |omega|, also when the rows carry Euler-angle rates
+ * (ARMCTL_PATH_ANGVEL_EULER_RATES), which can be larger near gimbal lock. */
 typedef struct armctl_path_request {
     double start_position[3];     /* m */
     double target_position[3];    /* m */
     double max_velocity;          /* > 0 (m/s; rad/s for a pure re-orientation) */
-    double start_velocity;        /* in [0, max_velocity] */
-    double target_velocity;       /* in [0, max_velocity] */
+    double start_velocity;        /* in [0, v_eff] */
+    double target_velocity;       /* in [0, v_eff] */
+    double max_angular_velocity;  /* rad/s; 0 = no limit */
     int orientation;              /* ARMCTL_PATH_ORIENT_*: how to read the next two */
     double start_orientation[4];  /* Euler (first 3, rad, planner's axes) or unit quat [w x y z] */
     double target_orientation[4];
@@ -183,17 +197,20 @@ size_t armctl_path_worksize(const armctl_path_pos_profile *pos);
 int armctl_path_init(armctl_path *p, const armctl_path_pos_profile *pos,
                      const armctl_path_vel_profile *vel, const char *axes,
                      void *mem, size_t size);
-/* Fill a request with defaults: all zeros (so Euler orientations 0), max_velocity 1,
- * orientation ARMCTL_PATH_ORIENT_NONE. */
+/* Fill a request with defaults: all zeros (so Euler orientations 0 and
+ * max_angular_velocity 0, no limit), max_velocity 1, orientation ARMCTL_PATH_ORIENT_NONE. */
 void armctl_path_request_default(armctl_path_request *r);
 /* Plan a path and rewind the cursor. On failure p->err_arg names the bad
  * field and the previous plan, if any, is kept unchanged (still streaming,
  * so a bad request loses nothing); the status says why:
- * ARMCTL_ENONFINITE NaN/Inf, ARMCTL_EINVAL max_velocity <= 0, negative speed,
- * non-unit quaternion, zero distance without rotation; ARMCTL_ERANGE a start
- * or target speed above max_velocity, or a path too short to change from the
- * start to the target speed at the profile's acceleration (or a denormal
- * acceleration), ARMCTL_ESIZE a path of more rows than an int counts. A user
+ * ARMCTL_ENONFINITE NaN/Inf, ARMCTL_EINVAL max_velocity <= 0, negative speed
+ * or max_angular_velocity, non-unit quaternion, zero distance without
+ * rotation; ARMCTL_ERANGE a start or target speed above v_eff (err_arg
+ * "start_velocity" / "target_velocity", also when it is the angular limit
+ * that lowered v_eff), a v_eff that underflows to 0 ("max_angular_velocity"),
+ * or a path too short to change from the start to the target speed at the
+ * profile's acceleration (or a denormal acceleration), ARMCTL_ESIZE a path
+ * of more rows than an int counts (err_arg the limit that set v_eff). A user
  * step must be a pure function of t: one whose samples change between the
  * check and the write drops the plan (ARMCTL_EINVAL, "pos_profile"). */
 int armctl_path_generate(armctl_path *p, const armctl_path_request *req);
@@ -207,7 +224,7 @@ double armctl_path_time_to_converge(const armctl_path *p);
 double armctl_path_row_time(const armctl_path *p, int k);
 /* Times (s) of all rows into out; ARMCTL_ESIZE if n < n_timesteps. */
 int armctl_path_write_times(const armctl_path *p, double out[] /* n */, size_t n);
-/* The chosen cruise speed (<= max_velocity; lower for a short path). */
+/* The chosen cruise speed (<= v_eff; lower for a short path). */
 double armctl_path_cruise_velocity(const armctl_path *p);
 /* Row at time t (s), clamped to [0, time_to_converge]; ARMCTL_ESTATE before a
  * plan, ARMCTL_ENONFINITE for a NaN t. */

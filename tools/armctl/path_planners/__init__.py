@@ -14,6 +14,15 @@ Differences from abr_control (all computed in core/src/path.c):
     abr_control's meaning, with `angular_velocity="euler_rates"`);
   * same start and target position with different orientations is a pure
     re-orientation: the speeds are then read as rad/s;
+  * optional angular speed limit `max_angular_velocity` (rad/s, None or 0 =
+    no limit, abr_control's behaviour). The orientation is SLERPed on the
+    arc-length fraction, so omega = (theta / L) * speed for a turn theta over
+    a path of length L: 90 degrees over 1 mm peaks at ~55 rad/s. With the
+    limit the cruise speed is at most max_angular_velocity * L / theta, so
+    |omega| <= max_angular_velocity everywhere (for a pure re-orientation it
+    caps max_velocity, both in rad/s); start/target speeds above that lowered
+    cruise limit raise ValueError naming start_velocity/target_velocity.
+    A limit that does not bind leaves the path bit-identical;
   * orientations are Euler angles under `axes` (3 values) or quaternions
     [w, x, y, z] (4 values);
   * time_to_converge is the time of the last row (abr_control: n_timesteps*dt);
@@ -76,9 +85,12 @@ class PathPlanner:
     # ---- planning -------------------------------------------------------
     def generate_path(self, start_position, target_position, max_velocity,
                       start_orientation=None, target_orientation=None,
-                      start_velocity=0, target_velocity=0, plot=False):
+                      start_velocity=0, target_velocity=0, plot=False,
+                      max_angular_velocity=None):
         """Plan and return the path: n_timesteps x 6 [pos, vel] or x 12
-        [pos, vel, euler(axes), omega] when orientations are given."""
+        [pos, vel, euler(axes), omega] when orientations are given.
+        max_angular_velocity (rad/s, None or 0 = no limit) bounds |omega| by
+        lowering the cruise speed (see the module docstring)."""
         L = _cpath.lib()
         req = _cpath.Request()
         req.start_position[:] = _vec(start_position, "start_position")
@@ -86,6 +98,8 @@ class PathPlanner:
         req.max_velocity = _num(max_velocity, "max_velocity")
         req.start_velocity = _num(start_velocity, "start_velocity")
         req.target_velocity = _num(target_velocity, "target_velocity")
+        if max_angular_velocity is not None:   # the C names NaN/Inf/negative values
+            req.max_angular_velocity = _num(max_angular_velocity, "max_angular_velocity")
         if (start_orientation is None) != (target_orientation is None):
             missing = "target_orientation" if target_orientation is None else "start_orientation"
             raise ValueError(f"{missing}: give both start_orientation and target_orientation, or neither")
@@ -124,8 +138,9 @@ class PathPlanner:
         self.n = 0
         L.armctl_path_reset(p)
         if self.verbose:
+            wlim = f", max omega {req.max_angular_velocity:.6g}" if req.max_angular_velocity else ""
             print(f"PathPlanner: {n} steps, {self.time_to_converge:.4f} s, "
-                  f"cruise {vc:.6g} (max {req.max_velocity:.6g})")
+                  f"cruise {vc:.6g} (max {req.max_velocity:.6g}{wlim})")
         if plot:
             self._plot(req.max_velocity, plot)
         return path

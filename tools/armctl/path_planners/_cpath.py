@@ -31,6 +31,7 @@ class Request(ctypes.Structure):
         ("max_velocity", _D),
         ("start_velocity", _D),
         ("target_velocity", _D),
+        ("max_angular_velocity", _D),
         ("orientation", _I),
         ("start_orientation", _D * 4),
         ("target_orientation", _D * 4),
