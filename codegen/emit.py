@@ -7,8 +7,9 @@ state: every temporary is a `const double` local. Constants are printed with
 dispatch on the frame id with one `if (frame == k)` block per frame.
 """
 import math
-import time
 import sys
+import textwrap
+import time
 
 import symengine as se
 
@@ -566,7 +567,7 @@ class Emitter:
             L.append(" *   %2d %-28s %s" % (fi, f[0], kinds[f[1]]))
         L.append(" *")
         for line in self.lumped_note:
-            L.append(" * " + line)
+            L += [" * " + w for w in textwrap.wrap(line, 96, subsequent_indent="  ", break_on_hyphens=False, break_long_words=False)]
         L += [" *",
               " * g is the torque that HOLDS the arm (+g, MuJoCo qfrc_bias at dq = 0);",
               " * abr_control's g has the opposite sign. Armature and damping are not in M. */",
