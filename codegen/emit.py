@@ -567,7 +567,8 @@ class Emitter:
             L.append(" *   %2d %-28s %s" % (fi, f[0], kinds[f[1]]))
         L.append(" *")
         for line in self.lumped_note:
-            L += [" * " + w for w in textwrap.wrap(line, 96, subsequent_indent="  ", break_on_hyphens=False, break_long_words=False)]
+            L += [" * " + w for w in textwrap.wrap(line, 96, subsequent_indent="  ",
+                                                   break_on_hyphens=False, break_long_words=False)]
         L += [" *",
               " * g is the torque that HOLDS the arm (+g, MuJoCo qfrc_bias at dq = 0);",
               " * abr_control's g has the opposite sign. Armature and damping are not in M. */",

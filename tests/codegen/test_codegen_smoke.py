@@ -127,7 +127,8 @@ def test_generated_c_is_pedantic_clean_without_heap_or_mutable_state(generated, 
         for word in NOHEAP_FORBIDDEN:
             assert not re.search(r"\b%s\b" % word, text), (n, word)
         statics = [ln for ln in text.splitlines() if re.match(r"\s*static\b", ln)]
-        bad = [ln for ln in statics if not re.match(r"static (const \w+( \*const)? %s_\w+\[|void %s_\w+\()" % (n, n), ln)]
+        ok = r"static (const \w+( \*const)? %s_\w+\[|void %s_\w+\()" % (n, n)  # const tables, helpers
+        bad = [ln for ln in statics if not re.match(ok, ln)]
         assert not bad, (n, bad)
     for n in names:
         o = str(tmp_path / (n + ".o"))
