@@ -41,8 +41,11 @@ class fast_cc:
     load. gcc -O2 needs 13-40 s for a random 8-joint arm's ~1 MB of
     straight-line C on this machine, -O0 a few seconds; the last -O on the
     command line wins. The shipped arms still come from make's -O2 build when
-    it is current. ARMCTL_TEST_CC_OPT (e.g. -O2) picks another level. Only
-    these proofs' loads use it, so other tests' compiles are untouched.
+    it is current. ARMCTL_TEST_CC_OPT (e.g. -O2) picks another level. The
+    session fixture in conftest.py sets it as CC for every test of this folder
+    (URDF/DH arms too: ~1-2 s an arm at -O2); this context is for a Case made
+    outside that fixture. Without -ffast-math both levels do the same IEEE
+    operations, so the numbers checked do not depend on it.
     """
 
     def __enter__(self):

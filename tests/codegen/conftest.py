@@ -22,21 +22,24 @@ import cgcases  # noqa: E402
 
 @pytest.fixture(scope="session", autouse=True)
 def _armctl_cache(tmp_path_factory):
-    """Isolate armctl.arms.load's generated-code cache for the whole session."""
-    saved = os.environ.get("ARMCTL_CACHE")
+    """Isolate armctl.arms.load's generated-code cache for the whole session, and compile
+    what it builds there with `cc ... -O0` (cgcases.fast_cc says why; ARMCTL_TEST_CC_OPT picks
+    another level). The shipped arms still come from make's -O2 -Werror build when current."""
+    saved = {k: os.environ.get(k) for k in ("ARMCTL_CACHE", "CC")}
     os.environ["ARMCTL_CACHE"] = str(tmp_path_factory.mktemp("armctl_cache"))
-    # `cc ... -O0` wrapper for the arms Case loads (see fast_cc)
     wrap = tmp_path_factory.mktemp("cc") / "cc-test"
     wrap.write_text('#!/bin/sh\nexec %s "$@" %s\n' % (os.environ.get("CC") or "cc",
                                                       os.environ.get("ARMCTL_TEST_CC_OPT", "-O0")))
     wrap.chmod(0o755)
     cgcases._FAST_CC["path"] = str(wrap)
+    os.environ["CC"] = str(wrap)
     yield
     cgcases._FAST_CC.clear()
-    if saved is None:
-        os.environ.pop("ARMCTL_CACHE", None)
-    else:
-        os.environ["ARMCTL_CACHE"] = saved
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
 
 
 @pytest.fixture(scope="session")
