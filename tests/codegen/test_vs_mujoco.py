@@ -174,6 +174,7 @@ def test_random_arms_cover_every_form():
     need |= {"site_orient:" + f for f in randarm.ORIENT_FORMS}
     need |= {"angle:radian", "angle:degree", "angle:default", "inertia:diag", "inertia:full",
              "joint:slide", "joint:hinge", "joint:ref", "joint:class", "joint:class_slide", "joint:nested_class",
+             "joint:range", "joint:explicit", "joint:default_type",
              "joint:childclass", "childclass", "side_branch", "welded_body", "gravity:custom",
              "multi_joint_body", "side_ball_joint"} | {"actuator:%d" % k for k in range(5)}
     assert not need - feats, need - feats
