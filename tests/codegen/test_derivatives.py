@@ -110,9 +110,12 @@ def test_dJ(case_for, arm_id):
         acc.set(q, dq, ddq)
         for f, kind, mjname, pf, pi, rf, ri, b in index:
             x = offsets[f]
+            origin = None
             for which, xx in ((0, None), (1, x)):
                 J = arm.J(f, q, x=xx)
                 dJ = arm.dJ(f, q, dq, x=xx)
+                if which == 0:
+                    origin = (J, dJ)
                 fd = (arm.J(f, q + H * dq, x=xx) - arm.J(f, q - H * dq, x=xx)) / (2 * H)
                 worst.add("dJ-vs-FD(J)[%s%s]" % (f, ",x" if which else ""), dJ, fd, TOL_FD, (k, xx))
                 a_ours = J @ ddq + dJ @ dq
@@ -121,7 +124,7 @@ def test_dJ(case_for, arm_id):
                           (k, xx))
             if kind in _OBJ:
                 a_mj = acc.frame(kind, mjm.id("site" if kind == "site" else "body", mjname))
-                worst.add("Jddq+dJdq-vs-mj_objectAcceleration[%s]" % f, arm.J(f, q) @ ddq + arm.dJ(f, q, dq) @ dq,
+                worst.add("Jddq+dJdq-vs-mj_objectAcceleration[%s]" % f, origin[0] @ ddq + origin[1] @ dq,
                           a_mj, TOL_FD, (k, None))
     worst.check(states)
 
