@@ -1,0 +1,6 @@
+# tests/unit: extra link inputs of unit tests that need more than libarmctl.
+# test_noalloc runs la, rot and a generated arm (UR5) under the malloc counter.
+# (`+=` on new variables is deferred, so later fragments' variables resolve.)
+TEST_OBJS_test_noalloc   += $(ALLOC_COUNT_OBJ) $(ARMS_DIR)/ur5/libur5.a
+TEST_LIBS_test_noalloc   += $(ALLOC_COUNT_LDFLAGS)
+TEST_CFLAGS_test_noalloc += $(ALLOC_COUNT_CFLAGS) -I$(ARMS_DIR)/ur5

@@ -1,0 +1,95 @@
+/* Nothing a control tick runs allocates: linear algebra, orientation maths and
+ * a generated arm's dynamics (UR5: osc_terms, T, J, dJ, M, g, C, Cdq) are run
+ * under the malloc-counting interposer (tests/support/alloc_count.h) and must
+ * make zero heap calls. (The path planner and the LCM decode/check have their
+ * own such tests in test_path.c and test_lcm_types.c.) */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <math.h>
+#include <cmocka.h>
+
+#include "alloc_count.h"
+#include "armctl/la.h"
+#include "armctl/rot.h"
+#include "ur5.h"
+
+/* A well-conditioned SPD 6x6 matrix and a general 6x7 one, built without heap. */
+static void fill(double *A, int m, int n, double seed)
+{
+    for (int i = 0; i < m * n; i++)
+        A[i] = sin(seed + 1.7 * i) + (i % (n + 1) == 0 ? 3.0 : 0.0);
+}
+
+static void test_la_allocates_nothing(void **state)
+{
+    double A[36], S[36], L[36], X[36], B[6], U[36], s[6], V[49], P[42], G[42], d[6], det;
+    int piv[6], sign;
+    (void)state;
+    fill(A, 6, 6, 0.3);
+    fill(G, 6, 7, 1.1);
+    armctl_la_mul_nt(A, A, 6, 6, 6, S);              /* S = A A^T, SPD */
+    for (int i = 0; i < 6; i++) { S[7 * i] += 1.0; B[i] = i - 2.5; }
+    alloc_count_reset();
+    armctl_la_mul(A, S, 6, 6, 6, X);
+    armctl_la_mul_tn(A, S, 6, 6, 6, X);
+    assert_int_equal(armctl_la_chol(S, 6, L), ARMCTL_OK);
+    assert_int_equal(armctl_la_chol_solve(L, 6, B, 1, d), ARMCTL_OK);
+    assert_int_equal(armctl_la_inv_spd(S, 6, X), ARMCTL_OK);
+    assert_int_equal(armctl_la_ldl(S, 6, L, d), ARMCTL_OK);
+    assert_int_equal(armctl_la_lu(A, 6, L, piv, &sign), ARMCTL_OK);
+    assert_int_equal(armctl_la_det(A, 6, &det), ARMCTL_OK);
+    assert_int_equal(armctl_la_inv(A, 6, X), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(G, 6, 7, U, s, V), ARMCTL_OK);
+    assert_int_equal(armctl_la_pinv(G, 6, 7, 1e-4, P), ARMCTL_OK);
+    assert_int_equal(alloc_count(), 0);
+    assert_int_equal(alloc_count_frees(), 0);
+}
+
+static void test_rot_allocates_nothing(void **state)
+{
+    double q0[4] = {1, 0, 0, 0}, q1[4], q[4], R[9], e[3] = {0.3, -1.2, 2.0};
+    int axes = armctl_rot_axes_from_string("rzyz");
+    (void)state;
+    assert_true(axes >= 0);
+    alloc_count_reset();
+    assert_int_equal(armctl_rot_euler_to_quat(e, axes, q1), ARMCTL_OK);
+    assert_int_equal(armctl_rot_slerp(q0, q1, 0.37, q), ARMCTL_OK);
+    armctl_rot_quat_to_mat(q, R);
+    assert_int_equal(armctl_rot_mat_to_quat(R, q), ARMCTL_OK);
+    assert_int_equal(armctl_rot_mat_to_euler(R, axes, e), ARMCTL_OK);
+    armctl_rot_quat_mul(q, q1, q0);
+    assert_int_equal(alloc_count(), 0);
+}
+
+static void test_generated_arm_allocates_nothing(void **state)
+{
+    const armctl_model *m = &ur5_model;
+    double q[6] = {0.1, -1.2, 1.4, -0.3, 0.7, 2.0}, dq[6] = {0.5, -0.2, 0.3, 1.0, -0.7, 0.4};
+    double off[3] = {0.01, 0.02, 0.1}, T[16], J[36], dJ[36], M[36], g[6], C[36], c[6];
+    (void)state;
+    alloc_count_reset();
+    for (int k = 0; k < 100; k++) {
+        q[k % 6] += 1e-3;
+        assert_int_equal(m->osc_terms(q, dq, m->ee_frame, off, T, J, M, g, c), 0);
+        assert_int_equal(m->T(q, m->ee_frame, T), 0);
+        assert_int_equal(m->J(q, m->ee_frame, off, J), 0);
+        assert_int_equal(m->dJ(q, dq, m->ee_frame, off, dJ), 0);
+        m->M(q, M);
+        m->g(q, g);
+        m->C(q, dq, C);
+        m->Cdq(q, dq, c);
+    }
+    assert_int_equal(alloc_count(), 0);
+    assert_true(isfinite(M[0]) && M[0] > 0.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_la_allocates_nothing),
+        cmocka_unit_test(test_rot_allocates_nothing),
+        cmocka_unit_test(test_generated_arm_allocates_nothing),
+    };
+    return cmocka_run_group_tests_name("noalloc", tests, NULL, NULL);
+}
