@@ -32,6 +32,7 @@
 #include <mujoco/mujoco.h>
 
 #include "armctl/model.h"
+#include "bench_timing.h"  /* the clock and median/p99 every bench line shares */
 
 #ifndef ARM_DESC
 #error "build with -DARM_DESC=<generated descriptor symbol>"
@@ -55,18 +56,6 @@ typedef struct {
     double sink;
 } bench;
 
-static double now_us(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e6 * (double)t.tv_sec + 1e-3 * (double)t.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Uniform in [lo, hi) from a caller-held xorshift64 state. */
 static double uniform(unsigned long long *s, double lo, double hi)
@@ -131,20 +120,17 @@ static void time_fns(bench *b, const enum fn *fs, int nf, int batches, double *m
         for (i = 0; i < 200; i++) call(b, fs[r], i % NSTATES); /* warm caches and branch predictors */
     for (i = 0; i < batches; i++) {
         for (r = 0; r < nf; r++) {
-            double t0 = now_us();
+            double t0 = bench_now_us();
             for (j = 0; j < BATCH; j++) {
                 call(b, fs[r], (k + j) % NSTATES);
             }
-            s[r * batches + i] = (now_us() - t0) / BATCH;
+            s[r * batches + i] = (bench_now_us() - t0) / BATCH;
         }
         k = (k + BATCH) % NSTATES;
         b->sink += b->M[0] + b->g[0] + b->c[0] + b->J[0] + b->T[3] + b->dJ[0] + b->C[0] + b->bias[0] + b->mjM[0];
     }
     for (r = 0; r < nf; r++) {
-        double *sr = s + r * batches;
-        qsort(sr, (size_t)batches, sizeof(double), cmp_double);
-        med[r] = sr[batches / 2];
-        p99[r] = sr[(int)(0.99 * (batches - 1))];
+        bench_stats(s + r * batches, batches, &med[r], &p99[r]);
     }
     free(s);
 }

@@ -12,9 +12,9 @@ BENCH_ARM_BINS  := $(foreach a,$(BENCH_ARM_NAMES),$(BENCH_DIR)/bench_arm_$(a))
 BENCH_BATCHES   ?= 4000
 
 define BENCH_ARM_RULES
-$(BENCH_DIR)/bench_arm_$(1): tools/bench/bench_arms.c $(ARMS_DIR)/$(1)/lib$(1).a core/include/armctl/model.h
+$(BENCH_DIR)/bench_arm_$(1): tools/bench/bench_arms.c tools/bench/bench_timing.h $(ARMS_DIR)/$(1)/lib$(1).a core/include/armctl/model.h
 	@mkdir -p $$(@D)
-	$(CC) $(CFLAGS) -DARM_DESC=$(1)_model -o $$@ $$< $(ARMS_DIR)/$(1)/lib$(1).a $(MUJOCO_LIBS) -lm
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$(1)_model -o $$@ $$< $(ARMS_DIR)/$(1)/lib$(1).a $(MUJOCO_LIBS) -lm
 endef
 $(foreach a,$(BENCH_ARM_NAMES),$(eval $(call BENCH_ARM_RULES,$(a))))
 
