@@ -12,7 +12,7 @@ def main(argv=None):
     ap.add_argument("model", help="model file (MJCF .xml, or any format codegen.sources converts)")
     ap.add_argument("--name", help="arm name / C prefix (default: file name)")
     ap.add_argument("--out", default=".", help="output directory")
-    ap.add_argument("--ee", default="EE", help="end-effector site (default EE)")
+    ap.add_argument("--ee", default="EE", help="end effector: a site of an MJCF model, a link of a URDF (default EE)")
     ap.add_argument("--shared", action="store_true", help="also compile DIR/libNAME.so")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     a = ap.parse_args(argv)

@@ -51,10 +51,10 @@ def generate(model_path, name=None, out=".", ee="EE", shared=False, progress=Tru
     """Write out/NAME.h and out/NAME.c (and out/libNAME.so if shared); returns NAME."""
     t0 = time.time()
     model_path = str(model_path)
-    text = sources.to_mjcf(model_path)
+    text = sources.to_mjcf(model_path, ee)
     if name is None:
         name = default_name(model_path)
-    arm = mjcf.parse(text, model_path, ee=ee, name=name)
+    arm = mjcf.parse(text, model_path, ee=sources.ee_site(model_path, ee), name=name)
     sha = hashlib.sha256(pathlib.Path(model_path).read_bytes()).hexdigest()
     if key is None:
         key = source_key(model_path)

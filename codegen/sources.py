@@ -17,8 +17,17 @@ class ModelError(Exception):
     """A model file is unsupported or malformed; the message names the file and element."""
 
 
-def to_mjcf(path):
-    """MJCF text for the model file at `path` (chosen by extension); raises ModelError."""
+def ee_site(path, ee="EE"):
+    """The MJCF site that is the end effector once `path` is converted: `ee` itself
+    for MJCF; always "EE" for URDF and DH, whose converters place the EE site."""
+    return ee if pathlib.Path(path).suffix.lower() == ".xml" else "EE"
+
+
+def to_mjcf(path, ee="EE"):
+    """MJCF text for the model file at `path` (chosen by extension); raises ModelError.
+    `ee` names the end effector: an MJCF site (used as is, by the caller), a URDF link
+    (the converter puts site EE there; "EE" = the default rule of URDF.md), or, for a
+    DH table, only "EE" (its [ee] offset)."""
     path = pathlib.Path(path)
     if not path.exists():
         raise ModelError(f"{path}: no such file")
@@ -27,8 +36,11 @@ def to_mjcf(path):
         return path.read_text()
     if suffix == ".urdf":
         from . import urdf
-        return urdf.to_mjcf(path)
+        return urdf.to_mjcf(path, None if ee == "EE" else ee)
     if suffix == ".toml":
+        if ee != "EE":
+            raise ModelError(f"{path}: a DH table has one end effector (its [ee] offset); "
+                             f"ee '{ee}' cannot be chosen")
         from . import dh
         return dh.to_mjcf(path)
     raise ModelError(f"{path}: unsupported model file type '{path.suffix}' "

@@ -399,6 +399,32 @@ def test_codegen_cli_accepts_urdf_and_dh(tmp_path):
     assert r.returncode != 0 and "joint 'j2': planar joints are not supported" in r.stderr
 
 
+def test_ee_link_through_cli_and_load(tmp_path):
+    """`--ee LINK` / arms.load(ee=LINK) on a URDF puts the EE at that link: the chain
+    (and q) stop there and the EE frame is that link's frame; a DH table refuses."""
+    u = tmp_path / "three.urdf"
+    u.write_text(robot(links=("base", "a", "b"), joints=(rev("j1", "base", "a"), rev("j2", "a", "b"))))
+    r = subprocess.run([sys.executable, "-m", "codegen", str(u), "--name", "three_a", "--ee", "a",
+                        "--out", str(tmp_path / "three_a")], cwd=REPO, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "1 joints (j1)" in (tmp_path / "three_a" / "three_a.h").read_text()
+    arms = _arms()
+    full, at_a = arms.load(u), arms.load(u, ee="a")
+    assert (full.ndof, at_a.ndof) == (2, 1) and at_a.ee_site == "EE"
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        q = rng.uniform(-3, 3, 2)
+        np.testing.assert_allclose(at_a.T("EE", q[:1]), full.T("a", q), rtol=0, atol=1e-14)
+        np.testing.assert_allclose(at_a.J("EE", q[:1]), full.J("a", q)[:, :1], rtol=0, atol=1e-14)
+    with pytest.raises(sources.ModelError, match="no_such_link"):
+        arms.load(u, ee="no_such_link")
+    d = tmp_path / "one.dh.toml"
+    d.write_text('convention = "standard"\n[[link]]\na = 0.5\nalpha = 0.0\nd = 0.0\ntheta = 0.0\n'
+                 'mass = 1.0\ncom = [0.25, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n')
+    with pytest.raises(sources.ModelError, match="one end effector"):
+        arms.load(d, ee="link1")
+
+
 TWOJOINT_URDF = """<robot name="twojoint">
   <link name="world"/>
   <link name="link1"><inertial><origin xyz="1 0 0"/><mass value="1.98"/>

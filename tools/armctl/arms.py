@@ -125,7 +125,8 @@ def _locate(path, name, ee, build_first):
 
 
 def load(name_or_path, ee="EE"):
-    """An Arm for a shipped arm name (sim/models/NAME.xml) or any model file path."""
+    """An Arm for a shipped arm name (sim/models/NAME.xml) or any model file path.
+    ee: the end effector, an MJCF site or a URDF link (codegen.sources.to_mjcf)."""
     s = str(name_or_path)
     p = pathlib.Path(s)
     if not p.is_file() and (MODELS / (s + ".xml")).exists() and os.sep not in s:
@@ -140,7 +141,7 @@ def load(name_or_path, ee="EE"):
         name = _codegen().default_name(p)
         build_first = path.parent == MODELS.resolve() and path.suffix == ".xml"
     lib, key = _locate(path, name, ee, build_first)
-    return Arm(lib, name, str(path), ee)
+    return Arm(lib, name, str(path), _codegen().sources.ee_site(path, ee))
 
 
 def _vec(x, n, what):
