@@ -172,6 +172,16 @@ double armctl_la_norm(const double a[], int len)
     return m * sqrt(s);
 }
 
+/* 1 if the lower triangle (diagonal included) of the n x n A is finite: the
+ * symmetric factorisations read only that half, so only it is input. */
+static int lower_finite(const double A[], int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
+            return 0;
+    return 1;
+}
+
 /* ---- Cholesky ------------------------------------------------------------ */
 
 int armctl_la_chol(const double A[], int n, double L[])
@@ -179,9 +189,8 @@ int armctl_la_chol(const double A[], int n, double L[])
     assert(A && L);
     if (bad_size(n))
         return ARMCTL_ESIZE;
-    for (int i = 0; i < n; i++) /* only the lower triangle is input */
-        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
-            return ARMCTL_ENONFINITE;
+    if (!lower_finite(A, n))
+        return ARMCTL_ENONFINITE;
     /* Row-by-row Cholesky-Crout: each L_ij overwrites only A_ij, read just
      * before, so L may alias A. */
     for (int i = 0; i < n; i++) {
@@ -264,9 +273,8 @@ int armctl_la_ldl(const double A[], int n, double L[], double d[])
     assert(A && L && d);
     if (bad_size(n))
         return ARMCTL_ESIZE;
-    for (int i = 0; i < n; i++)
-        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
-            return ARMCTL_ENONFINITE;
+    if (!lower_finite(A, n))
+        return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++) {
         double *li = L + (size_t)i * n;
         for (int j = 0; j < i; j++) {
