@@ -1,4 +1,5 @@
-# armctl top-level Makefile.
+# armctl top-level Makefile: shared flags, the lists fragments append to, and
+# the public targets. It builds nothing itself.
 #
 # Public targets (each first runs `make deps`, which installs whatever is
 # missing and is a no-op in well under 5 s when everything is present):
@@ -9,12 +10,28 @@
 #   make deps         install missing Debian packages and the .venv
 #   make clean        remove the build tree
 #
-# Each area contributes a fragment `*/module.mk` (or deeper) that appends to
-# the lists below; this file only holds the shared flags and the drivers.
+# Every source folder that builds something has a `module.mk` that builds
+# only the sources in that folder (tests/python/test_build.py checks it):
+#   core/         libarmctl.a / libarmctl.so
+#   core/daemon/  the checked message decoders ($(ARMCTL_MSG_OBJS))
+#   codegen/      the generated arms          lcmtypes/  generated LCM C/Python
+#   sim/render/   headless rendering          sim/demo/  `make demo`
+#   tests/unit/   cmocka tests                tests/lcm/ LCM test helpers
+#   tests/support/ shared test helpers        tools/bench/ every benchmark
+# Fragments are read in any order (the test reads them reversed too): they
+# define what they export with plain names of build products, and refer to
+# another fragment's variables only lazily (recipes, `=` variables, or
+# `$$(VAR)` in prerequisites, which .SECONDEXPANSION expands after every
+# fragment has been read). Programs go to $(BIN); objects to
+# $(BUILD)/<source folder>/.
+#
 # BUILD may be overridden (e.g. `make BUILD=build-x test`) so that several
-# builds can share one work tree.
+# builds can share one work tree. User flags are added to the project's:
+#   make CFLAGS+=-fsanitize=address LDFLAGS+=-fsanitize=address test
+# (CPPFLAGS and CFLAGS reach every compile line, LDFLAGS every link line).
 
 BUILD   ?= build
+BIN     := $(BUILD)/bin
 CC      ?= cc
 PY      := $(CURDIR)/.venv/bin/python
 LCMGEN  := /usr/bin/lcm-gen   # Debian's 1.3.1 on purpose: the venv's lcm wheel ships its own 1.5.3
@@ -23,8 +40,15 @@ OPT      ?= -O2
 CSTD     := -std=c99 -Wall -Wextra -pedantic -Werror
 # lcm-gen's C is not -pedantic clean (function pointer <-> void* casts).
 CSTD_GEN := -std=c99 -Wall -Wextra -Werror -Wno-pedantic
-CFLAGS_COMMON = $(OPT) -g -fPIC -D_POSIX_C_SOURCE=200809L -Icore/include
-CFLAGS   = $(CSTD) $(CFLAGS_COMMON)
+CFLAGS_COMMON := $(OPT) -g -fPIC -D_POSIX_C_SOURCE=200809L -Icore/include
+# The user's CPPFLAGS/CFLAGS (command line or environment) go after the
+# project's, so they add to them (and a later -O wins); `override` because a
+# command-line CFLAGS would otherwise replace the project flags. Rules use
+# $(CFLAGS) for the whole set; a rule that needs other -std/-W flags uses
+# $(CFLAGS_COMMON) $(USER_CFLAGS).
+USER_CFLAGS := $(CPPFLAGS) $(CFLAGS)
+override CFLAGS := $(CSTD) $(CFLAGS_COMMON) $(USER_CFLAGS)
+LDFLAGS ?=
 
 # Evaluated lazily (=), so they run after `make deps` has installed pkg-config files.
 LCM_CFLAGS   = $(shell pkg-config --cflags lcm)
@@ -33,12 +57,12 @@ CMOCKA_LIBS  = $(shell pkg-config --libs cmocka)
 MUJOCO_LIBS  = -lmujoco
 OSMESA_LIBS  = -lOSMesa -lz
 
-# Lists the fragments append to.
-LIBARMCTL_SRCS := $(sort $(wildcard core/src/*.c))
-ALL_TARGETS    :=
-UNIT_TESTS     :=
-PYTEST_DEPS    :=
-BENCH_RUNS     :=
+# Lists the fragments append to. Recursive (=), so `+=` keeps what a fragment
+# appends unexpanded until the lists are used below, after every fragment.
+ALL_TARGETS  =
+UNIT_TESTS   =
+PYTEST_DEPS  =
+BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
@@ -55,42 +79,17 @@ deps:
 clean:
 	rm -rf $(BUILD)
 
-# ---- core library -------------------------------------------------------
-LIBARMCTL_OBJS = $(patsubst core/src/%.c,$(BUILD)/core/%.o,$(LIBARMCTL_SRCS))
-
-$(BUILD)/core/%.o: core/src/%.c $(wildcard core/include/armctl/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -c $< -o $@
-
-$(BUILD)/libarmctl.a: $(LIBARMCTL_OBJS)
-	@mkdir -p $(@D)
-	rm -f $@ && ar rcs $@ $^
-
-$(BUILD)/libarmctl.so: $(LIBARMCTL_OBJS)
-	$(CC) -shared -o $@ $^ -lm
-
-ALL_TARGETS += $(BUILD)/libarmctl.a $(BUILD)/libarmctl.so
-PYTEST_DEPS += $(BUILD)/libarmctl.so
-
-# ---- cmocka unit tests: tests/unit/test_<module>.c -> $(BUILD)/tests/test_<module>
-# A fragment may set TEST_OBJS_test_<module> (extra objects) and
-# TEST_LIBS_test_<module> (extra libraries) for one test.
-UNIT_TESTS += $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/test_*.c))
-
-.SECONDEXPANSION:
-$(BUILD)/tests/test_%: tests/unit/test_%.c $(BUILD)/libarmctl.a $$(TEST_OBJS_test_$$*)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(TEST_CFLAGS_test_$*) -o $@ $< $(TEST_OBJS_test_$*) $(BUILD)/libarmctl.a $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) -lm
-
 # ---- fragments ------------------------------------------------------------
-include $(sort $(wildcard */module.mk */*/module.mk */*/*/module.mk))
+.SECONDEXPANSION:
+FRAGMENTS ?= $(sort $(wildcard */module.mk */*/module.mk */*/*/module.mk))
+include $(FRAGMENTS)
 
-_all: $(ALL_TARGETS) $(UNIT_TESTS) $(PYTEST_DEPS)
+_all: $$(ALL_TARGETS) $$(UNIT_TESTS) $$(PYTEST_DEPS)
 
 _test: _all
 	@tests/run-all $(UNIT_TESTS)
 
-_bench: $(BENCH_RUNS)
+_bench: $$(BENCH_RUNS)
 
 # A fragment defines _demo's recipe (the main demo); this is the fallback.
 _demo: _all

@@ -1,20 +1,21 @@
-# core: the math kernel's benchmark (the core library itself is built by the
-# top-level Makefile from core/src/*.c; nothing here redefines those rules).
+# core: the C99 library libarmctl (core/src/*.c, public headers core/include/armctl/*.h).
 #
-# bench-la times armctl_la_* / armctl_rot_* on controller-sized inputs
-# (6x6 Cholesky, 6x7 pinv, ...) against MuJoCo 2.2's mju_* routines where
-# MuJoCo has the same operation. Cheap: about 2 s.
+# Exported: $(BUILD)/libarmctl.a (C users link it, after their own objects)
+# and $(BUILD)/libarmctl.so (the Python bindings, tools/armctl). Benchmarks
+# of the core live in tools/bench/, its tests in tests/unit/.
+LIBARMCTL_SRCS := $(sort $(wildcard core/src/*.c))
+LIBARMCTL_OBJS := $(patsubst core/src/%.c,$(BUILD)/core/src/%.o,$(LIBARMCTL_SRCS))
 
-BENCH_LA_BIN := $(BUILD)/tools/bench/bench_la
-
-$(BENCH_LA_BIN): tools/bench/bench_la.c tools/bench/bench_timing.h $(BUILD)/libarmctl.a
+$(BUILD)/core/src/%.o: core/src/%.c $(wildcard core/src/*.h) $(wildcard core/include/armctl/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -o $@ $< $(BUILD)/libarmctl.a $(MUJOCO_LIBS) -lm
+	$(CC) $(CFLAGS) -c $< -o $@
 
-ALL_TARGETS += $(BENCH_LA_BIN)
+$(BUILD)/libarmctl.a: $(LIBARMCTL_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
 
-.PHONY: bench-la
-bench-la: $(BENCH_LA_BIN)
-	@$(BENCH_LA_BIN)
+$(BUILD)/libarmctl.so: $(LIBARMCTL_OBJS)
+	$(CC) $(LDFLAGS) -shared -o $@ $^ -lm
 
-BENCH_RUNS += bench-la
+ALL_TARGETS += $(BUILD)/libarmctl.a $(BUILD)/libarmctl.so
+PYTEST_DEPS += $(BUILD)/libarmctl.so

@@ -11,10 +11,7 @@
 #   LCMGEN_C_STAMP   depend on it before compiling against armlcm_*.h
 #   LIBARMLCM        static library of the generated C (link with $(LCM_LIBS))
 #   LCMTYPES_CFLAGS  -I for the generated headers plus LCM's own
-#   ARMCTL_MSG_OBJS  core/daemon/msg_decode.o + msg_check.o (checked decoding
-#                    and validation of every type), built with $(CFLAGS);
-#                    link them before libarmctl.a (PATH checks use the planner's
-#                    profile constructors)
+# (The checked decoders of these types are core/daemon/module.mk's.)
 
 LCMTYPES_SRCS   := $(sort $(wildcard lcmtypes/*.lcm))
 LCMTYPES_NAMES  := $(basename $(notdir $(LCMTYPES_SRCS)))
@@ -25,7 +22,6 @@ LCMGEN_PY_STAMP := $(BUILD)/lcmgen/py.stamp
 LIBARMLCM       := $(BUILD)/libarmlcm.a
 LCMTYPES_CFLAGS  = -I$(LCMGEN_C_DIR) $(LCM_CFLAGS)
 ARMLCM_OBJS     := $(patsubst %,$(BUILD)/lcmgen/obj/armlcm_%.o,$(LCMTYPES_NAMES))
-ARMCTL_MSG_OBJS := $(BUILD)/lcmgen/msg/msg_decode.o $(BUILD)/lcmgen/msg/msg_check.o
 
 # --c-typeinfo adds the introspection tables (armlcm_*_get_type_info) that the
 # tests use to fill and compare every field generically.
@@ -46,14 +42,10 @@ ARMLCM_GEN_WFLAGS := -Wno-cast-function-type -Wno-unused-parameter
 
 $(BUILD)/lcmgen/obj/armlcm_%.o: $(LCMGEN_C_STAMP)
 	@mkdir -p $(@D)
-	$(CC) $(CSTD_GEN) $(ARMLCM_GEN_WFLAGS) $(CFLAGS_COMMON) $(LCMTYPES_CFLAGS) -c $(LCMGEN_C_DIR)/armlcm_$*.c -o $@
+	$(CC) $(CSTD_GEN) $(ARMLCM_GEN_WFLAGS) $(CFLAGS_COMMON) $(USER_CFLAGS) $(LCMTYPES_CFLAGS) -c $(LCMGEN_C_DIR)/armlcm_$*.c -o $@
 
 $(LIBARMLCM): $(ARMLCM_OBJS)
 	rm -f $@ && ar rcs $@ $^
 
-$(BUILD)/lcmgen/msg/%.o: core/daemon/%.c core/daemon/msg_check.h core/daemon/msg_decode.h $(LCMGEN_C_STAMP) $(wildcard core/include/armctl/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) -c $< -o $@
-
-ALL_TARGETS += $(LIBARMLCM) $(ARMCTL_MSG_OBJS) $(LCMGEN_PY_STAMP)
+ALL_TARGETS += $(LIBARMLCM) $(LCMGEN_PY_STAMP)
 PYTEST_DEPS += $(LCMGEN_PY_STAMP)

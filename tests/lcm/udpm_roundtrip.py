@@ -1,7 +1,7 @@
 """C <-> Python round trip of every armlcm type over LCM (udpm).
 
 Run it inside the private network namespace, with the C peer as argument:
-    tests/netns-run .venv/bin/python tests/lcm/udpm_roundtrip.py build/tests/lcm/lcm_peer
+    tests/netns-run .venv/bin/python tests/lcm/udpm_roundtrip.py build/bin/lcm_peer
 It starts the peer (protocol in tests/lcm/lcm_peer.c), sends every type
 Python -> C (the peer checks each field and echoes the decoded message back),
 receives every type C -> Python, checks each field, and prints one JSON line

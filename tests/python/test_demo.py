@@ -31,7 +31,7 @@ TOL_RAD = 1e-3   # the demo's default convergence tolerance (demo_pd --tol)
 
 
 def _bin(name):
-    path = _lib.build_dir() / "sim" / name
+    path = _lib.build_dir() / "bin" / name
     if not path.exists():
         pytest.fail(f"{path} not built; run `make` (it is in PYTEST_DEPS)")
     return str(path)

@@ -2,7 +2,7 @@
 
 The whole exchange runs inside ONE private network namespace
 (tests/netns-run), so nothing is ever sent on the host network: the Python
-driver tests/lcm/udpm_roundtrip.py starts the C peer build/tests/lcm/lcm_peer
+driver tests/lcm/udpm_roundtrip.py starts the C peer build/bin/lcm_peer
 inside it. Every field of every type carries a distinct non-trivial value
 (tests/lcm/lcmfill.py and lcm_fill.c compute the same ones), and both sides
 compare every field exactly. Bounded: the driver and the peer stop after 10 s,
@@ -16,7 +16,7 @@ import sys
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
-PEER = BUILD / "tests" / "lcm" / "lcm_peer"
+PEER = BUILD / "bin" / "lcm_peer"
 
 
 def test_udpm_roundtrip_every_type_c_and_python():

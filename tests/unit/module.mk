@@ -1,6 +1,34 @@
-# tests/unit: extra link inputs of unit tests that need more than libarmctl.
+# tests/unit: the cmocka tests, tests/unit/test_<module>.c -> $(BIN)/test_<module>,
+# each linked with libarmctl.a and run by `make test` (tests/run-all).
+#
+# A test that needs more sets, here:
+#   TEST_OBJS_test_<x>    extra objects/archives (before libarmctl.a)
+#   TEST_LIBS_test_<x>    extra libraries and linker flags
+#   TEST_CFLAGS_test_<x>  extra -I/-D
+# (`+=` on a new variable is deferred and the rule reads them with $$, so the
+# fragments that define the objects may be read before or after this one.)
+UNIT_TESTS += $(patsubst tests/unit/%.c,$(BIN)/%,$(wildcard tests/unit/test_*.c))
+
+$(BIN)/test_%: tests/unit/test_%.c $(wildcard tests/support/*.h) $(BUILD)/libarmctl.a $$(TEST_OBJS_test_$$*)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itests/support $(TEST_CFLAGS_test_$*) $(LDFLAGS) -o $@ $< $(TEST_OBJS_test_$*) $(BUILD)/libarmctl.a $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) -lm
+
 # test_noalloc runs la, rot and a generated arm (UR5) under the malloc counter.
-# (`+=` on new variables is deferred, so later fragments' variables resolve.)
 TEST_OBJS_test_noalloc   += $(ALLOC_COUNT_OBJ) $(ARMS_DIR)/ur5/libur5.a
 TEST_LIBS_test_noalloc   += $(ALLOC_COUNT_LDFLAGS)
-TEST_CFLAGS_test_noalloc += $(ALLOC_COUNT_CFLAGS) -I$(ARMS_DIR)/ur5
+TEST_CFLAGS_test_noalloc += -I$(ARMS_DIR)/ur5
+
+# test_path proves init/generate/next/sample allocate nothing.
+TEST_OBJS_test_path += $(ALLOC_COUNT_OBJ)
+TEST_LIBS_test_path += $(ALLOC_COUNT_LDFLAGS)
+
+# test_png: the PNG writer (sim/render), decoded back with zlib and CRC-checked.
+TEST_OBJS_test_png   += $(ARMSIM_PNG_OBJ)
+TEST_LIBS_test_png   += -lz
+TEST_CFLAGS_test_png += -Isim/render
+
+# test_lcm_types: every armlcm type through lcm_fill (tests/lcm), the checked
+# decoders (core/daemon) and the malloc counter.
+TEST_OBJS_test_lcm_types   += $(LCMFILL_OBJ) $(ARMCTL_MSG_OBJS) $(ALLOC_COUNT_OBJ) $(LIBARMLCM)
+TEST_CFLAGS_test_lcm_types += $(ARMCTL_MSG_CFLAGS) -Itests/lcm
+TEST_LIBS_test_lcm_types   += $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)

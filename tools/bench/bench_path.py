@@ -87,7 +87,7 @@ def main():
     np_med, np_p99 = timeit(lambda: numpy_baseline(START, TARGET, VMAX), reps)
     py_med, py_p99 = timeit(lambda: planner.generate_path(START, TARGET, VMAX), reps)
 
-    c_lines = subprocess.run([str(build / "tools/bench/bench_path")], capture_output=True, text=True,
+    c_lines = subprocess.run([str(build / "bin" / "bench_path")], capture_output=True, text=True,
                              check=True).stdout.splitlines()
     print(f"bench: path_numpy median_us={np_med:.1f} p99_us={np_p99:.1f}")
     print(f"bench: path_python median_us={py_med:.1f} p99_us={py_p99:.1f} vs=path_numpy ratio={np_med / py_med:.2f}")

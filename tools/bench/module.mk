@@ -1,28 +1,71 @@
-# tools/bench: `make bench` for the generated arms (see tools/bench/README.md).
+# tools/bench: every benchmark (`make bench` runs $(BENCH_RUNS); see README.md).
+# Programs go to $(BIN); each prints `bench: NAME median_us=X p99_us=Y ...`
+# lines with bench_timing.h's clock and median/p99.
 #
-# bench_arm_NAME links tools/bench/bench_arms.c with codegen's libNAME.a
-# (descriptor NAME_model) and MuJoCo, and times the generated M, g, Cdq,
-# J(EE), T(EE), dJ(EE), C and the fused osc_terms against MuJoCo's sequence
-# on the same model file. bench-codegen times the generator itself (one run
-# per arm; the machine is shared, so these are wall-clock seconds).
+#   bench-arms     bench_arm_NAME: tools/bench/bench_arms.c linked with
+#                  codegen's libNAME.a (descriptor NAME_model) and MuJoCo; times
+#                  the generated M, g, Cdq, J(EE), T(EE), dJ(EE), C and the fused
+#                  osc_terms against MuJoCo's sequence on the same model file
+#   bench-codegen  the generator itself (one run per arm; the machine is
+#                  shared, so these are wall-clock seconds)
+#   bench-la       armctl_la_* / armctl_rot_* on controller-sized inputs vs
+#                  MuJoCo 2.2's mju_* (bench_la.c, about 2 s)
+#   bench-path     the path planner: C, the Python API and a numpy baseline
+#                  (bench_path.c + bench_path.py)
+#   bench-lcm      decode+check cost, and the STATE -> COMMAND round trip
+#                  over udpm inside a private network namespace (bench_lcm.c)
+#   bench-demo     the demo's PD + g(q) step vs MuJoCo's g, one render, one
+#                  PNG write (bench_demo.c, with sim/demo's controller)
 
+# scratch output (bench-codegen's generated arms)
 BENCH_DIR       := $(BUILD)/bench
-BENCH_ARM_NAMES := $(filter onejoint twojoint threejoint ur5 jaco2,$(ARM_NAMES))
-BENCH_ARM_BINS  := $(foreach a,$(BENCH_ARM_NAMES),$(BENCH_DIR)/bench_arm_$(a))
+BENCH_ARM_NAMES  = $(filter onejoint twojoint threejoint ur5 jaco2,$(ARM_NAMES))
+BENCH_ARM_BINS   = $(foreach a,$(BENCH_ARM_NAMES),$(BIN)/bench_arm_$(a))
 BENCH_BATCHES   ?= 4000
+BENCH_LA_BIN    := $(BIN)/bench_la
+BENCH_PATH_BIN  := $(BIN)/bench_path
+BENCH_LCM_BIN   := $(BIN)/bench_lcm
+BENCH_DEMO_BIN  := $(BIN)/bench_demo
+BENCH_HDRS      := tools/bench/bench_timing.h $(wildcard core/include/armctl/*.h)
 
-define BENCH_ARM_RULES
-$(BENCH_DIR)/bench_arm_$(1): tools/bench/bench_arms.c tools/bench/bench_timing.h $(ARMS_DIR)/$(1)/lib$(1).a core/include/armctl/model.h
-	@mkdir -p $$(@D)
-	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$(1)_model -o $$@ $$< $(ARMS_DIR)/$(1)/lib$(1).a $(MUJOCO_LIBS) -lm
-endef
-$(foreach a,$(BENCH_ARM_NAMES),$(eval $(call BENCH_ARM_RULES,$(a))))
+$(BIN)/bench_arm_%: tools/bench/bench_arms.c $(BENCH_HDRS) $$(ARMS_DIR)/$$*/lib$$*.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$*_model $(LDFLAGS) -o $@ $< $(ARMS_DIR)/$*/lib$*.a $(MUJOCO_LIBS) -lm
 
-ALL_TARGETS += $(BENCH_ARM_BINS)
+$(BENCH_LA_BIN): tools/bench/bench_la.c $(BENCH_HDRS) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libarmctl.a $(MUJOCO_LIBS) -lm
 
-.PHONY: bench-arms bench-codegen
-bench-arms: $(BENCH_ARM_BINS)
-	@for a in $(BENCH_ARM_NAMES); do $(BENCH_DIR)/bench_arm_$$a sim/models/$$a.xml $(BENCH_BATCHES) || exit 1; done
+$(BENCH_PATH_BIN): tools/bench/bench_path.c $(BENCH_HDRS) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libarmctl.a -lm
+
+$(BENCH_LCM_BIN): tools/bench/bench_lcm.c $(BENCH_HDRS) $(wildcard core/daemon/*.h) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(ARMCTL_MSG_CFLAGS) $(LDFLAGS) -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a $(LCM_LIBS) -lm
+
+$(BENCH_DEMO_BIN): tools/bench/bench_demo.c $(BENCH_HDRS) $(wildcard sim/demo/*.h) $(wildcard sim/render/*.h) $$(DEMO_CTRL_OBJ) $$(DEMO_ARM) $$(ARMSIM_RENDER_OBJS) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(DEMO_CFLAGS) $(LDFLAGS) -o $@ $< $(DEMO_CTRL_OBJ) $(DEMO_ARM) $(ARMSIM_RENDER_OBJS) $(BUILD)/libarmctl.a $(MUJOCO_LIBS) $(OSMESA_LIBS) -lm
+
+ALL_TARGETS += $(BENCH_ARM_BINS) $(BENCH_LA_BIN) $(BENCH_PATH_BIN) $(BENCH_LCM_BIN) $(BENCH_DEMO_BIN)
+
+.PHONY: bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
+bench-arms: $$(BENCH_ARM_BINS)
+	@for a in $(BENCH_ARM_NAMES); do $(BIN)/bench_arm_$$a sim/models/$$a.xml $(BENCH_BATCHES) || exit 1; done
+
+bench-la: $(BENCH_LA_BIN)
+	@$(BENCH_LA_BIN)
+
+bench-path: $(BENCH_PATH_BIN) $(BUILD)/libarmctl.so
+	@$(PY) tools/bench/bench_path.py
+
+bench-lcm: $(BENCH_LCM_BIN)
+	@$(BENCH_LCM_BIN) decode
+	@tests/netns-run $(BENCH_LCM_BIN) pingpong 2000
+
+bench-demo: $(BENCH_DEMO_BIN)
+	@$(BENCH_DEMO_BIN) sim/models/demo_vertical2.xml $(BUILD)/bench_demo.png
 
 # Generation time: every shipped arm and the random 8-joint arm (randarm seed 6),
 # run once each into a scratch directory (never the make-managed $(ARMS_DIR)).
@@ -43,4 +86,4 @@ bench-codegen:
 	done; \
 	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") target_seconds=60"
 
-BENCH_RUNS += bench-arms bench-codegen
+BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo

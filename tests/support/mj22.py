@@ -6,12 +6,12 @@ versions and are never used.
 
 Struct offsets are not hard-coded: a tiny C shim (`mj22shim.c`, compiled
 against the installed headers) looks fields up by name through MuJoCo's own
-X-macros. The shim is taken from `$ARMCTL_BUILD/tests/python/libmj22shim.so`
+X-macros. The shim is taken from `$ARMCTL_BUILD/tests/support/libmj22shim.so`
 when make has built it and it is newer than the source, otherwise compiled on
 the fly into a per-user cache directory.
 
-Import from another test folder with
-    sys.path.insert(0, os.path.join(ROOT, "tests", "python")); import mj22
+Every test imports it as `import mj22` (tests/conftest.py puts tests/support
+on sys.path).
 
 API (all arrays are fresh numpy copies; frames in world coordinates; matrices
 row-major as MuJoCo stores them):
@@ -96,7 +96,7 @@ def _shim_path():
     """Path of a shim .so that is up to date with mj22shim.c, compiling one if needed."""
     build = os.environ.get("ARMCTL_BUILD")
     if build:
-        made = os.path.join(build, "tests", "python", "libmj22shim.so")
+        made = os.path.join(build, "tests", "support", "libmj22shim.so")
         if os.path.exists(made) and os.path.getmtime(made) >= os.path.getmtime(_SHIM_SRC):
             return made
     with open(_SHIM_SRC, "rb") as f:

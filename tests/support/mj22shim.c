@@ -9,8 +9,8 @@
  * warnings MuJoCo reports through mju_user_warning while a model loads, so it
  * is not thread-safe; the tests load models from one thread.
  *
- * Built by tests/python/module.mk into $(BUILD)/tests/python/libmj22shim.so,
- * or compiled on the fly by tests/python/mj22.py.
+ * Built by tests/support/module.mk into $(BUILD)/tests/support/libmj22shim.so,
+ * or compiled on the fly by tests/support/mj22.py.
  */
 #include <string.h>
 #include <stdio.h>

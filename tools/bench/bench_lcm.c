@@ -1,8 +1,8 @@
-/* lcm_bench: timings of the message path, printed as `make bench` lines.
+/* bench_lcm: timings of the message path, printed as `make bench` lines.
  *
- *   lcm_bench decode          checked decode + validation of STATE and TARGET
+ *   bench_lcm decode          checked decode + validation of STATE and TARGET
  *                             vs lcm-gen's bare decode (in-process, no network)
- *   lcm_bench pingpong N      STATE -> COMMAND round trip between two threads'
+ *   bench_lcm pingpong N      STATE -> COMMAND round trip between two threads'
  *                             worth of processes over udpm: run inside
  *                             tests/netns-run; forks a pong child that answers
  *                             each state with a command echoing its seq
@@ -143,7 +143,7 @@ static int bench_pingpong(int n)
     }
     p.lc = lcm_create(NULL);
     if (!p.lc) {
-        fprintf(stderr, "lcm_bench: lcm_create failed (run inside tests/netns-run)\n");
+        fprintf(stderr, "bench_lcm: lcm_create failed (run inside tests/netns-run)\n");
         return 1;
     }
     lcm_subscribe(p.lc, "BENCH_COMMAND", on_command, &p);
@@ -184,12 +184,12 @@ static int bench_pingpong(int n)
     }
     waitpid(child, NULL, 0);
     if (got < 10) {
-        fprintf(stderr, "lcm_bench: only %d round trips\n", got);
+        fprintf(stderr, "bench_lcm: only %d round trips\n", got);
         return 1;
     }
     bench_stats(rtt, got, &med, &p99);
     printf("bench: lcm_udpm_state_command_rtt median_us=%.1f p99_us=%.1f\n", med, p99);
-    fprintf(stderr, "lcm_bench: pingpong %d round trips, %d lost\n", got, lost);
+    fprintf(stderr, "bench_lcm: pingpong %d round trips, %d lost\n", got, lost);
     free(rtt);
     lcm_destroy(p.lc);
     return 0;
@@ -201,6 +201,6 @@ int main(int argc, char **argv)
         return bench_decode();
     if (argc > 2 && strcmp(argv[1], "pingpong") == 0)
         return bench_pingpong(atoi(argv[2]));
-    fprintf(stderr, "usage: lcm_bench decode | pingpong N\n");
+    fprintf(stderr, "usage: bench_lcm decode | pingpong N\n");
     return 2;
 }

@@ -1,4 +1,4 @@
-/* demo_bench: timings for `make bench` from the demo's pieces.
+/* bench_demo: timings for `make bench` from the demo's pieces.
  *
  * Prints `bench: NAME median_us=X p99_us=Y [vs=BASELINE ratio=R]` lines:
  *   demo_pd_gravity   one PD + g(q) control step through the armctl_model
@@ -7,7 +7,7 @@
  *   render_frame      one 640x480 armsim_render_frame (shadows off, then on);
  *   png_write         armsim_png_write of the demo's 1284x480 image.
  * Fast calls are timed in batches (per-call time = batch time / batch size).
- * Usage: demo_bench MODEL.xml [PNG_TMP_PATH] */
+ * Usage: bench_demo MODEL.xml [PNG_TMP_PATH] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,12 +37,12 @@ int main(int argc, char **argv)
     int s, b;
 
     if (argc < 2) {
-        fprintf(stderr, "usage: demo_bench MODEL.xml [PNG_TMP_PATH]\n");
+        fprintf(stderr, "usage: bench_demo MODEL.xml [PNG_TMP_PATH]\n");
         return 2;
     }
     m = mj_loadXML(argv[1], NULL, err, sizeof err);
     if (m == NULL) {
-        fprintf(stderr, "demo_bench: cannot load %s: %s\n", argv[1], err);
+        fprintf(stderr, "bench_demo: cannot load %s: %s\n", argv[1], err);
         return 2;
     }
     d = mj_makeData(m);
@@ -93,7 +93,7 @@ int main(int argc, char **argv)
             double t[12];
             int n = quality ? 6 : 12;
             if (armsim_render_open(&r, m, 0, 0, "front", quality) != 0) {
-                fprintf(stderr, "demo_bench: renderer failed\n");
+                fprintf(stderr, "bench_demo: renderer failed\n");
                 return 2;
             }
             armsim_render_frame(&r, m, d, NULL, 0, NULL, 0, rgb);   /* warm-up (shader JIT) */
@@ -112,7 +112,7 @@ int main(int argc, char **argv)
     }
 
     {
-        const char *path = argc > 2 ? argv[2] : "/tmp/armctl_demo_bench.png";
+        const char *path = argc > 2 ? argv[2] : "/tmp/armctl_bench_demo.png";
         int w = 2 * m->vis.global.offwidth + 4, h = m->vis.global.offheight, i;
         unsigned char *img = malloc((size_t)w * (size_t)h * 3u);
         double t[10];
@@ -127,7 +127,7 @@ int main(int argc, char **argv)
         for (s = 0; s < 10; ++s) {
             double t0 = bench_now_us();
             if (armsim_png_write(path, img, w, h) != 0) {
-                fprintf(stderr, "demo_bench: cannot write %s\n", path);
+                fprintf(stderr, "bench_demo: cannot write %s\n", path);
                 return 2;
             }
             t[s] = bench_now_us() - t0;
