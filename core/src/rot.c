@@ -29,17 +29,12 @@ typedef struct rot_axes {
     unsigned char frame;  /* 1 = rotating axes ('r'), handled as reversed static */
 } rot_axes;
 
-/* Id = index in this table (same order as transformations.py's _AXES2TUPLE). */
-static const rot_axes AXES[ARMCTL_ROT_NAXES] = {
-    {"sxyz", 0, 0, 0, 0}, {"sxyx", 0, 0, 1, 0}, {"sxzy", 0, 1, 0, 0},
-    {"sxzx", 0, 1, 1, 0}, {"syzx", 1, 0, 0, 0}, {"syzy", 1, 0, 1, 0},
-    {"syxz", 1, 1, 0, 0}, {"syxy", 1, 1, 1, 0}, {"szxy", 2, 0, 0, 0},
-    {"szxz", 2, 0, 1, 0}, {"szyx", 2, 1, 0, 0}, {"szyz", 2, 1, 1, 0},
-    {"rzyx", 0, 0, 0, 1}, {"rxyx", 0, 0, 1, 1}, {"ryzx", 0, 1, 0, 1},
-    {"rxzx", 0, 1, 1, 1}, {"rxzy", 1, 0, 0, 1}, {"ryzy", 1, 0, 1, 1},
-    {"rzxy", 1, 1, 0, 1}, {"ryxy", 1, 1, 1, 1}, {"ryxz", 2, 0, 0, 1},
-    {"rzxz", 2, 0, 1, 1}, {"rxyz", 2, 1, 0, 1}, {"rzyz", 2, 1, 1, 1},
-};
+/* Id = index in this table = position in ARMCTL_ROT_AXES_LIST. */
+#define AXES_ROW(code, first, parity, repeat, frame) {#code, first, parity, repeat, frame},
+static const rot_axes AXES[] = { ARMCTL_ROT_AXES_LIST(AXES_ROW) };
+#undef AXES_ROW
+/* C99 static assert: rot.h's ARMCTL_ROT_NAXES counts the list. */
+typedef char rot_naxes_matches_list[sizeof AXES / sizeof AXES[0] == ARMCTL_ROT_NAXES ? 1 : -1];
 
 /* Cyclic successor of an axis, indexed by axis + parity (or - parity + 1). */
 static const int NEXT_AXIS[4] = {1, 2, 0, 1};
@@ -164,14 +159,21 @@ int armctl_rot_mat_to_quat(const double R[9], double q[4])
     return armctl_rot_quat_normalize(t, q) == ARMCTL_OK ? ARMCTL_OK : ARMCTL_EINVAL;
 }
 
-int armctl_rot_axes_from_string(const char *code)
+int armctl_rot_axes_from_chars(const char *code, size_t len)
 {
     if (!code)
         return ARMCTL_EINVAL;
     for (int a = 0; a < ARMCTL_ROT_NAXES; a++)
-        if (strcmp(code, AXES[a].name) == 0)
+        /* every name is 4 bytes, so memcmp never reads past code[len - 1], and
+         * a NUL inside the len bytes ("rxyz\0junk") never matches */
+        if (len == strlen(AXES[a].name) && memcmp(code, AXES[a].name, len) == 0)
             return a;
     return ARMCTL_EINVAL;
+}
+
+int armctl_rot_axes_from_string(const char *code)
+{
+    return code ? armctl_rot_axes_from_chars(code, strlen(code)) : ARMCTL_EINVAL;
 }
 
 const char *armctl_rot_axes_name(int axes)

@@ -5,7 +5,8 @@
 DEMO_BIN      := $(BIN)/demo_pd
 DEMO_GCHECK   := $(BIN)/demo_gcheck
 DEMO_CTRL_OBJ := $(BUILD)/sim/demo/demo_ctrl.o
-DEMO_ARM       = $(ARMS_DIR)/demo_vertical2/libdemo_vertical2.a   # codegen/module.mk
+# the generated arm (codegen/module.mk)
+DEMO_ARM       = $(ARMS_DIR)/demo_vertical2/libdemo_vertical2.a
 DEMO_CFLAGS    = -Isim/demo -Isim/render -I$(ARMS_DIR)/demo_vertical2
 
 $(BUILD)/sim/demo/%.o: sim/demo/%.c $(wildcard sim/demo/*.h) $(wildcard sim/render/*.h) $(wildcard core/include/armctl/*.h) $$(DEMO_ARM)

@@ -35,17 +35,16 @@ import tempfile
 
 import numpy as np
 
-from . import _lib
+from . import _ffi, _lib
 
 REPO = _lib.REPO
 MODELS = REPO / "sim" / "models"
-KINDS = ("body", "com", "joint", "site")
 
 _dp = ctypes.POINTER(ctypes.c_double)
 # The functions' double * arguments are declared void * (same ABI) and get the
 # array's address as an int: a.ctypes.data is 1 us cheaper per argument than
 # a.ctypes.data_as(POINTER(c_double)), which was a third of a call's cost.
-_vp = ctypes.c_void_p
+_vp = _ffi.V
 _TF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp)
 _JF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp, _vp)
 _DJF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp)
@@ -55,16 +54,57 @@ _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp,
 
 
 class _Model(ctypes.Structure):
-    """Mirror of armctl_model (core/include/armctl/model.h); keep in step."""
-    _fields_ = [("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
-                ("ndof", ctypes.c_int), ("nframes", ctypes.c_int), ("ee_frame", ctypes.c_int),
-                ("frame_names", ctypes.POINTER(ctypes.c_char_p)), ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
-                ("joint_names", ctypes.POINTER(ctypes.c_char_p)), ("joint_types", ctypes.POINTER(ctypes.c_int)),
-                ("joint_limited", ctypes.POINTER(ctypes.c_int)),
-                ("q_min", _dp), ("q_max", _dp), ("tau_max", _dp), ("q_rest", _dp),
-                ("armature", _dp), ("damping", _dp), ("gravity", ctypes.c_double * 3),
-                ("T", _TF), ("J", _JF), ("dJ", _DJF), ("M", _MF), ("g", _MF), ("C", _CF), ("Cdq", _CF),
-                ("osc_terms", _OF)]
+    """Mirror of armctl_model (core/include/armctl/model.h), one row per field in
+    the header's order; its size is checked against the C's sizeof(armctl_model)
+    before the first arm is read (_ffi.check_struct)."""
+    _fields_ = [
+        # ---- armctl_model fields, in model.h order --------------------------
+        ("name", ctypes.c_char_p),
+        ("source", ctypes.c_char_p),
+        ("source_hash", ctypes.c_char_p),
+        ("ndof", ctypes.c_int),
+        ("nframes", ctypes.c_int),
+        ("ee_frame", ctypes.c_int),
+        ("frame_names", ctypes.POINTER(ctypes.c_char_p)),
+        ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
+        ("joint_names", ctypes.POINTER(ctypes.c_char_p)),
+        ("joint_types", ctypes.POINTER(ctypes.c_int)),
+        ("joint_limited", ctypes.POINTER(ctypes.c_int)),
+        ("q_min", _dp),
+        ("q_max", _dp),
+        ("tau_max", _dp),
+        ("q_rest", _dp),
+        ("armature", _dp),
+        ("damping", _dp),
+        ("gravity", ctypes.c_double * 3),
+        ("T", _TF),
+        ("J", _JF),
+        ("dJ", _DJF),
+        ("M", _MF),
+        ("g", _MF),
+        ("C", _CF),
+        ("Cdq", _CF),
+        ("osc_terms", _OF),
+        # ---- end of armctl_model --------------------------------------------
+    ]
+
+
+# Frame kinds and joint types by C name (model.h's enums; the values are read from the C).
+_FRAME_KINDS = {"ARMCTL_FRAME_BODY": "body", "ARMCTL_FRAME_COM": "com",
+                "ARMCTL_FRAME_JOINT": "joint", "ARMCTL_FRAME_SITE": "site"}
+_JOINT_TYPES = {"ARMCTL_JOINT_HINGE": "hinge", "ARMCTL_JOINT_SLIDE": "slide"}
+KINDS = tuple(_FRAME_KINDS.values())
+_enums = {}
+
+
+def _core_view():
+    """({C value: frame kind}, {C value: joint type}); the first call also checks
+    _Model's size against the C's, before any descriptor is read through it."""
+    if not _enums:
+        _ffi.check_struct("armctl_model", _Model)
+        _enums["kinds"] = {_ffi.const(c): k for c, k in _FRAME_KINDS.items()}
+        _enums["joints"] = {_ffi.const(c): j for c, j in _JOINT_TYPES.items()}
+    return _enums["kinds"], _enums["joints"]
 
 
 def _codegen():
@@ -82,6 +122,7 @@ def cache_root():
 
 
 def _read_hash(so, name):
+    _core_view()
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
@@ -167,6 +208,7 @@ class Arm:
     an unknown frame name raises KeyError listing the frames."""
 
     def __init__(self, lib, name, source, ee="EE"):
+        kinds, jtypes = _core_view()
         self._lib = lib
         self._d = _Model.in_dll(lib, name + "_model")
         d = self._d
@@ -175,11 +217,11 @@ class Arm:
         self.source = source
         self.ee_site = ee
         self.frames = [d.frame_names[i].decode() for i in range(d.nframes)]
-        self.frame_kinds = [KINDS[d.frame_kinds[i]] for i in range(d.nframes)]
+        self.frame_kinds = [kinds[d.frame_kinds[i]] for i in range(d.nframes)]
         self._fid = {f: i for i, f in enumerate(self.frames)}
         self.ee_frame = self.frames[d.ee_frame]
         self.joint_names = [d.joint_names[i].decode() for i in range(n)]
-        self.joint_types = ["hinge" if d.joint_types[i] == 0 else "slide" for i in range(n)]
+        self.joint_types = [jtypes[d.joint_types[i]] for i in range(n)]
         self.joint_limited = np.array([bool(d.joint_limited[i]) for i in range(n)])
         self.q_min = np.array([d.q_min[i] for i in range(n)])
         self.q_max = np.array([d.q_max[i] for i in range(n)])

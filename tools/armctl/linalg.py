@@ -1,64 +1,41 @@
-"""Small dense linear algebra (n <= 16) from the armctl C core (armctl_la_*).
+"""Small dense linear algebra (n <= ARMCTL_NMAX) from the armctl C core (armctl_la_*).
 
 Thin ctypes bindings over libarmctl.so: every function copies its inputs to
 contiguous float64, calls the C routine once and raises ValueError naming
 the argument and the armctl status (e.g. "A: ARMCTL_ESINGULAR: ...") when
 the C returns one.
 The maths is in core/src/la.c; nothing here reimplements it. Shapes above
-ARMCTL_NMAX = 16 are rejected by the C with ARMCTL_ESIZE.
+NMAX (ARMCTL_NMAX, read from the C) are rejected by the C with ARMCTL_ESIZE.
 """
 import ctypes
 
 import numpy as np
 
-from armctl import _lib
+from armctl import _ffi
+from armctl._ffi import D, I, IP, P, arr, ptr
 
-NMAX = 16
-_EINVAL = -1  # ARMCTL_EINVAL (core/include/armctl/status.h)
-_ESINGULAR = -3  # ARMCTL_ESINGULAR
-_P = ctypes.POINTER(ctypes.c_double)
-_I = ctypes.c_int
-_D = ctypes.c_double
-_protos_done = set()
-
-
-def check_status(rc, what):
-    """Raise ValueError "what: ARMCTL_...: ..." if rc < 0 (what: the argument at
-    fault); return rc otherwise."""
-    if rc < 0:
-        lib = _lib.lib()
-        lib.armctl_strerror.restype = ctypes.c_char_p
-        lib.armctl_strerror.argtypes = [_I]
-        raise ValueError(f"{what}: {lib.armctl_strerror(rc).decode()}")
-    return rc
+_C = _ffi.Binding({
+    "armctl_la_chol": ([P, I, P], I),
+    "armctl_la_chol_solve": ([P, I, P, I, P], I),
+    "armctl_la_inv_spd": ([P, I, P], I),
+    "armctl_la_ldl": ([P, I, P, P], I),
+    "armctl_la_ldl_solve": ([P, P, I, P, I, P], I),
+    "armctl_la_lu": ([P, I, P, IP, IP], I),
+    "armctl_la_lu_solve": ([P, IP, I, P, I, P], I),
+    "armctl_la_det": ([P, I, ctypes.POINTER(D)], I),
+    "armctl_la_inv": ([P, I, P], I),
+    # svd and pinv (kept together: their signatures are about to take work memory)
+    "armctl_la_svd": ([P, I, I, P, P, P], I),
+    "armctl_la_pinv": ([P, I, I, D, P], I),
+})
+check_status = _ffi.check
 
 
-def cfunc(name, argtypes, restype=_I):
-    """The C function `name` of libarmctl.so with its ctypes prototype set."""
-    lib = _lib.lib()
-    f = getattr(lib, name)
-    if name not in _protos_done:
-        f.argtypes = argtypes
-        f.restype = restype
-        _protos_done.add(name)
-    return f
-
-
-def arr(x, shape=None, name="argument"):
-    """x as a C-contiguous float64 array (a copy the C may read), optionally
-    shape-checked; ValueErrors name the argument."""
-    try:
-        a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be numbers, got {x!r}") from None
-    if shape is not None and a.shape != shape:
-        raise ValueError(f"{name}: expected shape {shape}, got {a.shape}")
-    return a
-
-
-def ptr(a):
-    """ctypes double* into a C-contiguous float64 array."""
-    return a.ctypes.data_as(_P)
+def __getattr__(name):
+    """NMAX, read from the C on first access (importing needs no build)."""
+    if name == "NMAX":
+        return _ffi.const("ARMCTL_NMAX")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _mat(A, name="A"):
@@ -93,8 +70,7 @@ def svd(A):
     U = np.zeros((m, p))
     s = np.zeros(p)
     V = np.zeros((n, p))
-    f = cfunc("armctl_la_svd", [_P, _I, _I, _P, _P, _P])
-    check_status(f(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "A")
+    check_status(_C.lib.armctl_la_svd(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "A")
     return U, s, V.T.copy()
 
 
@@ -105,9 +81,8 @@ def pinv(A, rcond=1e-15):
     m, n = A.shape
     X = np.zeros((n, m))
     rcond = float(rcond)
-    f = cfunc("armctl_la_pinv", [_P, _I, _I, _D, _P])
-    rc = f(ptr(A), m, n, rcond, ptr(X))
-    check_status(rc, "rcond" if rc == _EINVAL else "A")  # EINVAL: rcond < 0 or NaN
+    rc = _C.lib.armctl_la_pinv(ptr(A), m, n, rcond, ptr(X))
+    check_status(rc, "rcond" if rc == _ffi.const("ARMCTL_EINVAL") else "A")  # EINVAL: rcond < 0 or NaN
     return X
 
 
@@ -117,8 +92,7 @@ def cholesky(A):
     A = _square(A)
     n = A.shape[0]
     L = np.zeros((n, n))
-    f = cfunc("armctl_la_chol", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(L)), "A")
+    check_status(_C.lib.armctl_la_chol(ptr(A), n, ptr(L)), "A")
     return L
 
 
@@ -130,10 +104,8 @@ def cholesky_solve(A, b):
     k = B.shape[1]
     L = np.zeros((n, n))
     X = np.zeros((n, k))
-    fc = cfunc("armctl_la_chol", [_P, _I, _P])
-    fs = cfunc("armctl_la_chol_solve", [_P, _I, _P, _I, _P])
-    check_status(fc(ptr(A), n, ptr(L)), "A")
-    check_status(fs(ptr(L), n, ptr(B), k, ptr(X)), "b")
+    check_status(_C.lib.armctl_la_chol(ptr(A), n, ptr(L)), "A")
+    check_status(_C.lib.armctl_la_chol_solve(ptr(L), n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -142,8 +114,7 @@ def inv_spd(A):
     A = _square(A)
     n = A.shape[0]
     X = np.zeros((n, n))
-    f = cfunc("armctl_la_inv_spd", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(X)), "A")
+    check_status(_C.lib.armctl_la_inv_spd(ptr(A), n, ptr(X)), "A")
     return X
 
 
@@ -154,8 +125,7 @@ def ldl(A):
     n = A.shape[0]
     L = np.zeros((n, n))
     d = np.zeros(n)
-    f = cfunc("armctl_la_ldl", [_P, _I, _P, _P])
-    check_status(f(ptr(A), n, ptr(L), ptr(d)), "A")
+    check_status(_C.lib.armctl_la_ldl(ptr(A), n, ptr(L), ptr(d)), "A")
     return L, d
 
 
@@ -166,8 +136,7 @@ def ldl_solve(A, b):
     B, vec = _rhs(b, n)
     k = B.shape[1]
     X = np.zeros((n, k))
-    f = cfunc("armctl_la_ldl_solve", [_P, _P, _I, _P, _I, _P])
-    check_status(f(ptr(L), ptr(d), n, ptr(B), k, ptr(X)), "b")
+    check_status(_C.lib.armctl_la_ldl_solve(ptr(L), ptr(d), n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -179,9 +148,8 @@ def lu(A):
     LU = np.zeros((n, n))
     piv = (ctypes.c_int * n)()
     sign = ctypes.c_int(0)
-    f = cfunc("armctl_la_lu", [_P, _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I)])
-    rc = f(ptr(A), n, ptr(LU), piv, ctypes.byref(sign))
-    if rc != _ESINGULAR:
+    rc = _C.lib.armctl_la_lu(ptr(A), n, ptr(LU), piv, ctypes.byref(sign))
+    if rc != _ffi.const("ARMCTL_ESINGULAR"):
         check_status(rc, "A")
     L = np.tril(LU, -1) + np.eye(n)
     U = np.triu(LU)
@@ -202,10 +170,8 @@ def lu_solve(A, b):
     piv = (ctypes.c_int * n)()
     sign = ctypes.c_int(0)
     X = np.zeros((n, k))
-    fl = cfunc("armctl_la_lu", [_P, _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I)])
-    fs = cfunc("armctl_la_lu_solve", [_P, ctypes.POINTER(_I), _I, _P, _I, _P])
-    check_status(fl(ptr(A), n, ptr(LU), piv, ctypes.byref(sign)), "A")
-    check_status(fs(ptr(LU), piv, n, ptr(B), k, ptr(X)), "b")
+    check_status(_C.lib.armctl_la_lu(ptr(A), n, ptr(LU), piv, ctypes.byref(sign)), "A")
+    check_status(_C.lib.armctl_la_lu_solve(ptr(LU), piv, n, ptr(B), k, ptr(X)), "b")
     return X.ravel() if vec else X
 
 
@@ -217,8 +183,7 @@ def det(A):
     A = _square(A)
     n = A.shape[0]
     out = ctypes.c_double(0.0)
-    f = cfunc("armctl_la_det", [_P, _I, ctypes.POINTER(_D)])
-    check_status(f(ptr(A), n, ctypes.byref(out)), "A")
+    check_status(_C.lib.armctl_la_det(ptr(A), n, ctypes.byref(out)), "A")
     return out.value
 
 
@@ -227,6 +192,5 @@ def inv(A):
     A = _square(A)
     n = A.shape[0]
     X = np.zeros((n, n))
-    f = cfunc("armctl_la_inv", [_P, _I, _P])
-    check_status(f(ptr(A), n, ptr(X)), "A")
+    check_status(_C.lib.armctl_la_inv(ptr(A), n, ptr(X)), "A")
     return X

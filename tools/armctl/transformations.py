@@ -17,27 +17,49 @@ Differences from transformations.py, on purpose:
   * axes must be one of the 24 strings (no tuple form); quaternion_slerp
     supports only spin=0, shortestpath=True, fraction in [0, 1].
 """
-import ctypes
-
 import numpy as np
 
-from armctl.linalg import arr, cfunc, check_status, ptr
+from armctl import _ffi
+from armctl._ffi import CS, D, I, P, S, arr, check, ptr
 
-_P = ctypes.POINTER(ctypes.c_double)
-_I = ctypes.c_int
-_D = ctypes.c_double
+_C = _ffi.Binding({
+    "armctl_rot_axes_from_chars": ([CS, S], I),
+    "armctl_rot_axes_name": ([I], CS),
+    "armctl_rot_quat_mul": ([P, P, P], None),
+    "armctl_rot_quat_conj": ([P, P], None),
+    "armctl_rot_quat_to_mat": ([P, P], None),
+    "armctl_rot_mat_to_quat": ([P, P], I),
+    "armctl_rot_euler_to_mat": ([P, I, P], I),
+    "armctl_rot_mat_to_euler": ([P, I, P], I),
+    "armctl_rot_euler_to_quat": ([P, I, P], I),
+    "armctl_rot_quat_to_euler": ([P, I, P], I),
+    "armctl_rot_slerp": ([P, P, D, P], I),
+    "armctl_rot_quat_from_axis_angle": ([P, D, P], I),
+    "armctl_rot_quat_from_rotvec": ([P, P], I),
+    "armctl_rot_quat_to_rotvec": ([P, P], I),
+    "armctl_rot_quat_angle": ([P, P], D),
+})
+_axes = None
 
-#: The 24 axis codes, in the order of the C ids (armctl_rot_axes_name(id)).
-AXES = ('sxyz', 'sxyx', 'sxzy', 'sxzx', 'syzx', 'syzy', 'syxz', 'syxy',
-        'szxy', 'szxz', 'szyx', 'szyz', 'rzyx', 'rxyx', 'ryzx', 'rxzx',
-        'rxzy', 'ryzy', 'rzxy', 'ryxy', 'ryxz', 'rzxz', 'rxyz', 'rzyz')
+
+def __getattr__(name):
+    """AXES: the 24 axis codes in the order of the C ids, read from the C
+    (armctl_rot_axes_name; listed once in core/include/armctl/xmacro.h) on first use."""
+    global _axes
+    if name == "AXES":
+        if _axes is None:
+            _axes = tuple(_C.lib.armctl_rot_axes_name(i).decode()
+                          for i in range(_ffi.const("ARMCTL_ROT_NAXES")))
+        return _axes
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _axes_id(axes):
+    """C id of an axis code string; the C sees its length, so "rxyz\0junk" is rejected."""
     if not isinstance(axes, str):
         raise ValueError(f"axes: must be an axis code string such as 'rxyz', got {axes!r}")
-    f = cfunc("armctl_rot_axes_from_string", [ctypes.c_char_p])
-    return check_status(f(axes.encode()), f"axes: unknown code {axes!r}")
+    b = axes.encode()
+    return check(_C.lib.armctl_rot_axes_from_chars(b, len(b)), f"axes: unknown code {axes!r}")
 
 
 def _mat3(matrix):
@@ -58,7 +80,7 @@ def quaternion_multiply(quaternion1, quaternion0):
     a = arr(quaternion1, (4,), "quaternion1")
     b = arr(quaternion0, (4,), "quaternion0")
     out = np.zeros(4)
-    cfunc("armctl_rot_quat_mul", [_P, _P, _P], None)(ptr(a), ptr(b), ptr(out))
+    _C.lib.armctl_rot_quat_mul(ptr(a), ptr(b), ptr(out))
     return out
 
 
@@ -66,7 +88,7 @@ def quaternion_conjugate(quaternion):
     """[w, -x, -y, -z]."""
     q = arr(quaternion, (4,), "quaternion")
     out = np.zeros(4)
-    cfunc("armctl_rot_quat_conj", [_P, _P], None)(ptr(q), ptr(out))
+    _C.lib.armctl_rot_quat_conj(ptr(q), ptr(out))
     return out
 
 
@@ -80,7 +102,7 @@ def quaternion_matrix(quaternion):
     """4x4 homogeneous rotation matrix of a quaternion (normalised first; zero gives I)."""
     q = arr(quaternion, (4,), "quaternion")
     R = np.zeros(9)
-    cfunc("armctl_rot_quat_to_mat", [_P, _P], None)(ptr(q), ptr(R))
+    _C.lib.armctl_rot_quat_to_mat(ptr(q), ptr(R))
     return _hom(R.reshape(3, 3))
 
 
@@ -89,7 +111,7 @@ def quaternion_from_matrix(matrix, isprecise=False):
     del isprecise  # Shepperd's method is used either way (see module doc)
     R = _mat3(matrix)
     q = np.zeros(4)
-    check_status(cfunc("armctl_rot_mat_to_quat", [_P, _P])(ptr(R), ptr(q)),
+    check(_C.lib.armctl_rot_mat_to_quat(ptr(R), ptr(q)),
                  "matrix")
     return q
 
@@ -99,7 +121,7 @@ def euler_matrix(ai, aj, ak, axes='sxyz'):
     a = _axes_id(axes)
     e = arr([ai, aj, ak], name="ai, aj, ak")
     R = np.zeros(9)
-    check_status(cfunc("armctl_rot_euler_to_mat", [_P, _I, _P])(ptr(e), a, ptr(R)),
+    check(_C.lib.armctl_rot_euler_to_mat(ptr(e), a, ptr(R)),
                  "ai, aj, ak")
     return _hom(R.reshape(3, 3))
 
@@ -109,7 +131,7 @@ def euler_from_matrix(matrix, axes='sxyz'):
     a = _axes_id(axes)
     R = _mat3(matrix)
     e = np.zeros(3)
-    check_status(cfunc("armctl_rot_mat_to_euler", [_P, _I, _P])(ptr(R), a, ptr(e)),
+    check(_C.lib.armctl_rot_mat_to_euler(ptr(R), a, ptr(e)),
                  "matrix")
     return float(e[0]), float(e[1]), float(e[2])
 
@@ -119,7 +141,7 @@ def quaternion_from_euler(ai, aj, ak, axes='sxyz'):
     a = _axes_id(axes)
     e = arr([ai, aj, ak], name="ai, aj, ak")
     q = np.zeros(4)
-    check_status(cfunc("armctl_rot_euler_to_quat", [_P, _I, _P])(ptr(e), a, ptr(q)),
+    check(_C.lib.armctl_rot_euler_to_quat(ptr(e), a, ptr(q)),
                  "ai, aj, ak")
     return q
 
@@ -129,7 +151,7 @@ def euler_from_quaternion(quaternion, axes='sxyz'):
     a = _axes_id(axes)
     q = arr(quaternion, (4,), "quaternion")
     e = np.zeros(3)
-    check_status(cfunc("armctl_rot_quat_to_euler", [_P, _I, _P])(ptr(q), a, ptr(e)),
+    check(_C.lib.armctl_rot_quat_to_euler(ptr(q), a, ptr(e)),
                  "quaternion")
     return float(e[0]), float(e[1]), float(e[2])
 
@@ -142,11 +164,11 @@ def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
     b = arr(quat1, (4,), "quat1")
     out = np.zeros(4)
     fraction = float(fraction)
-    rc = cfunc("armctl_rot_slerp", [_P, _P, _D, _P])(ptr(a), ptr(b), fraction, ptr(out))
+    rc = _C.lib.armctl_rot_slerp(ptr(a), ptr(b), fraction, ptr(out))
     # EINVAL/ENONFINITE come from the fraction unless a quaternion is zero or not finite
     bad_q = [n for n, q in (("quat0", a), ("quat1", b))
              if not np.all(np.isfinite(q)) or not q.any()]
-    check_status(rc, bad_q[0] if bad_q else "fraction")
+    check(rc, bad_q[0] if bad_q else "fraction")
     return out
 
 
@@ -154,7 +176,7 @@ def quaternion_about_axis(angle, axis):
     """Quaternion of a rotation by `angle` rad about `axis` (normalised)."""
     v = arr(axis, (3,), "axis")
     q = np.zeros(4)
-    check_status(cfunc("armctl_rot_quat_from_axis_angle", [_P, _D, _P])(ptr(v), float(angle),
+    check(_C.lib.armctl_rot_quat_from_axis_angle(ptr(v), float(angle),
                                                                         ptr(q)),
                  "angle, axis")
     return q
@@ -164,7 +186,7 @@ def quaternion_from_rotvec(rotvec):
     """Quaternion of a rotation vector (axis * angle, rad); exact near zero."""
     v = arr(rotvec, (3,), "rotvec")
     q = np.zeros(4)
-    check_status(cfunc("armctl_rot_quat_from_rotvec", [_P, _P])(ptr(v), ptr(q)),
+    check(_C.lib.armctl_rot_quat_from_rotvec(ptr(v), ptr(q)),
                  "rotvec")
     return q
 
@@ -173,7 +195,7 @@ def quaternion_to_rotvec(quaternion):
     """Rotation vector (axis * angle, angle in [0, pi]) of a quaternion."""
     q = arr(quaternion, (4,), "quaternion")
     v = np.zeros(3)
-    check_status(cfunc("armctl_rot_quat_to_rotvec", [_P, _P])(ptr(q), ptr(v)),
+    check(_C.lib.armctl_rot_quat_to_rotvec(ptr(q), ptr(v)),
                  "quaternion")
     return v
 
@@ -182,7 +204,7 @@ def quaternion_angle(quat0, quat1):
     """Angle (rad, in [0, pi]) of the rotation taking quat0 to quat1."""
     a = arr(quat0, (4,), "quat0")
     b = arr(quat1, (4,), "quat1")
-    return float(cfunc("armctl_rot_quat_angle", [_P, _P], _D)(ptr(a), ptr(b)))
+    return float(_C.lib.armctl_rot_quat_angle(ptr(a), ptr(b)))
 
 
 def unit_vector(data, axis=None, out=None):

@@ -3,7 +3,7 @@
  * Quaternions are double[4] = [w, x, y, z], Hamilton product, so that
  * R(a (x) b) = R(a) R(b). Rotation matrices are double[9], row-major.
  * Euler axis codes are the 24 codes of Gohlke's transformations ("sxyz" ...
- * "rzyz"): 'r' = rotating axes, 'rxyz' gives R = Rx(a) Ry(b) Rz(c);
+ * "rzyz", listed in armctl/xmacro.h): 'r' = rotating axes, 'rxyz' gives R = Rx(a) Ry(b) Rz(c);
  * 's' = static axes, 'sxyz' gives R = Rz(c) Ry(b) Rx(a).
  * Matrix -> quaternion results have w >= 0. Functions taking untrusted input
  * return armctl_status (ARMCTL_ENONFINITE on NaN/Inf, ARMCTL_EINVAL on an
@@ -13,9 +13,12 @@
 #ifndef ARMCTL_ROT_H
 #define ARMCTL_ROT_H
 
+#include <stddef.h>
+
 #include "armctl/status.h"
 
-/* Number of Euler axis codes; valid ids are 0 .. ARMCTL_ROT_NAXES-1. */
+/* Number of Euler axis codes (the length of ARMCTL_ROT_AXES_LIST in
+ * armctl/xmacro.h, checked by rot.c); valid ids are 0 .. ARMCTL_ROT_NAXES-1. */
 #define ARMCTL_ROT_NAXES 24
 
 /* Hamilton product out = a (x) b; out may alias a or b. */
@@ -33,6 +36,10 @@ void armctl_rot_quat_to_mat(const double q[4], double R[9]);
 int armctl_rot_mat_to_quat(const double R[9], double q[4]);
 /* Parse an axis code ("rxyz", "sxyz", ...) into an opaque id >= 0; ARMCTL_EINVAL if unknown or NULL. */
 int armctl_rot_axes_from_string(const char *code);
+/* The same for the len bytes at code, which need not end with a NUL: for
+ * callers that hold a length (a Python string, a message field), so that
+ * "rxyz\0junk" (len 9) is rejected rather than read as "rxyz". */
+int armctl_rot_axes_from_chars(const char *code, size_t len);
 /* Static name ("sxyz" ...) of an axis id; NULL if the id is not valid. */
 const char *armctl_rot_axes_name(int axes);
 /* Rotation matrix of Euler angles e (rad) under axis code id `axes`;

@@ -34,6 +34,7 @@ import os
 import numpy as np
 
 from . import _cpath
+from .. import transformations
 
 __all__ = ["PathPlanner"]
 
@@ -62,8 +63,9 @@ class PathPlanner:
             raise ValueError(f"vel_profile: not an armctl velocity profile: {vel_profile!r}")
         if angular_velocity not in ("omega", "euler_rates"):
             raise ValueError(f"angular_velocity: 'omega' or 'euler_rates', got {angular_velocity!r}")
-        if not isinstance(axes, str):
-            raise ValueError(f"axes: must be an axis code string such as 'rxyz', got {axes!r}")
+        # the C parses the code with its length, so "rxyz\0junk" is refused here
+        # rather than read as "rxyz" by armctl_path_init's C string
+        transformations._axes_id(axes)
         L = _cpath.lib()
         self.pos_profile, self.vel_profile = pos_profile, vel_profile
         self.axes, self.verbose, self.angular_velocity = axes, verbose, angular_velocity
@@ -109,11 +111,11 @@ class PathPlanner:
             if q0.size != q1.size:
                 raise ValueError("target_orientation: both orientations must be Euler angles (3) "
                                  "or both quaternions (4)")
-            req.orientation = _cpath.ORIENT_EULER if q0.size == 3 else _cpath.ORIENT_QUAT
+            req.orientation = _cpath.const("ORIENT_EULER" if q0.size == 3 else "ORIENT_QUAT")
             req.start_orientation[:q0.size] = q0
             req.target_orientation[:q1.size] = q1
         if self.angular_velocity == "euler_rates":
-            req.flags = _cpath.ANGVEL_EULER_RATES
+            req.flags = _cpath.const("ANGVEL_EULER_RATES")
         p = _cpath.addr(self._p)
         rc = L.armctl_path_generate(p, req)
         _cpath.check(rc, L.armctl_path_err_arg(p), "start_position")

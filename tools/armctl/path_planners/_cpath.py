@@ -8,17 +8,8 @@ from core/src/path.c and core/src/path_profiles.c.
 """
 import ctypes
 
-from armctl import _lib
-
-_P = ctypes.POINTER(ctypes.c_double)
-_V = ctypes.c_void_p
-_I = ctypes.c_int
-_D = ctypes.c_double
-_S = ctypes.c_size_t
-_CS = ctypes.c_char_p
-
-ORIENT_NONE, ORIENT_EULER, ORIENT_QUAT = 0, 1, 2
-ANGVEL_EULER_RATES = 1
+from armctl import _ffi
+from armctl._ffi import CS as _CS, D as _D, I as _I, P as _P, S as _S, V as _V
 
 STEP_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_double, _P)
 
@@ -40,7 +31,6 @@ class Request(ctypes.Structure):
 
 
 _PROTOS = {
-    "armctl_strerror": ([_I], _CS),
     "armctl_path_sizeof": ([], _S),
     "armctl_path_pos_profile_sizeof": ([], _S),
     "armctl_path_vel_profile_sizeof": ([], _S),
@@ -77,22 +67,18 @@ _PROTOS = {
     "armctl_path_write": ([_V, _P, _S], _I),
 }
 
-_lib_ready = None
+_C = _ffi.Binding(_PROTOS, structs={"armctl_path_request": Request})
 
 
 def lib():
-    """libarmctl.so with the path prototypes set (once)."""
-    global _lib_ready
-    if _lib_ready is None:
-        L = _lib.lib()
-        for name, (args, res) in _PROTOS.items():
-            f = getattr(L, name)
-            f.argtypes = args
-            f.restype = res
-        if L.armctl_path_request_sizeof() != ctypes.sizeof(Request):
-            raise RuntimeError("armctl: armctl_path_request layout differs from _cpath.Request")
-        _lib_ready = L
-    return _lib_ready
+    """The path functions of libarmctl.so (prototypes set and Request's size
+    checked on first use)."""
+    return _C.lib
+
+
+def const(name):
+    """ARMCTL_PATH_<name> from the C (ORIENT_NONE, ORIENT_EULER, ORIENT_QUAT, ANGVEL_EULER_RATES)."""
+    return _ffi.const("ARMCTL_PATH_" + name)
 
 
 def block(nbytes):
@@ -110,8 +96,7 @@ def dptr(arr):
     return arr.ctypes.data_as(_P)
 
 
-def strerror(rc):
-    return lib().armctl_strerror(rc).decode()
+strerror = _ffi.strerror
 
 
 def num(x, name):
