@@ -34,8 +34,6 @@
 #include <stdint.h>
 #include <string.h>
 
-#define PATH_PI 3.14159265358979323846
-
 static double norm3(const double v[3])
 {
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -204,14 +202,10 @@ static int warp(const armctl_path *p, double *tb, double *len)
     return ARMCTL_OK;
 }
 
-/* Validate req and solve the plan into p (a copy of the caller's plan)
- * without writing the shape table; p->err_arg names the bad field. */
-static int plan(armctl_path *p, const armctl_path_request *req)
+/* The request's numbers: finite, speeds within their ranges, known flags. */
+static int validate(armctl_path *p, const armctl_path_request *req)
 {
     int rc;
-    p->err_arg = NULL;
-
-    /* ---- validate ---- */
     if (!armctl_la_all_finite(req->start_position, 3))
         return fail(p, "start_position", ARMCTL_ENONFINITE);
     if (!armctl_la_all_finite(req->target_position, 3))
@@ -234,38 +228,54 @@ static int plan(armctl_path *p, const armctl_path_request *req)
         return rc;
     if (req->flags & ~ARMCTL_PATH_ANGVEL_EULER_RATES)
         return fail(p, "flags", ARMCTL_EINVAL);
+    p->flags = req->flags;
+    return ARMCTL_OK;
+}
 
+/* The two orientations as unit quaternions on the short arc, and the turn
+ * between them (angle theta about a fixed world axis). */
+static int orientations(armctl_path *p, const armctl_path_request *req)
+{
+    int rc;
     p->has_orient = 0;
     p->theta = 0.0;
-    if (req->orientation == ARMCTL_PATH_ORIENT_EULER || req->orientation == ARMCTL_PATH_ORIENT_QUAT) {
-        if ((rc = read_orient(p, req->orientation, req->start_orientation, p->q0)))
-            return fail(p, "start_orientation", rc);
-        if ((rc = read_orient(p, req->orientation, req->target_orientation, p->q1)))
-            return fail(p, "target_orientation", rc);
-        /* relative rotation in the world frame, q1 = q_rel (x) q0, on the short arc */
-        double c0[4], qr[4];
-        armctl_rot_quat_conj(p->q0, c0);
-        armctl_rot_quat_mul(p->q1, c0, qr);
-        if (qr[0] < 0.0)
-            for (int i = 0; i < 4; i++) {
-                qr[i] = -qr[i];
-                p->q1[i] = -p->q1[i];
-            }
-        double sn = norm3(qr + 1);
-        p->theta = 2.0 * atan2(sn, qr[0]);
-        if (sn > 0.0) {
-            for (int i = 0; i < 3; i++)
-                p->axis[i] = qr[1 + i] / sn;
-        } else {
-            p->axis[0] = 1.0;
-            p->axis[1] = p->axis[2] = 0.0;
-        }
-        p->has_orient = 1;
-    } else if (req->orientation != ARMCTL_PATH_ORIENT_NONE) {
+    if (req->orientation == ARMCTL_PATH_ORIENT_NONE)
+        return ARMCTL_OK;
+    if (req->orientation != ARMCTL_PATH_ORIENT_EULER && req->orientation != ARMCTL_PATH_ORIENT_QUAT)
         return fail(p, "orientation", ARMCTL_EINVAL);
+    if ((rc = read_orient(p, req->orientation, req->start_orientation, p->q0)))
+        return fail(p, "start_orientation", rc);
+    if ((rc = read_orient(p, req->orientation, req->target_orientation, p->q1)))
+        return fail(p, "target_orientation", rc);
+    /* relative rotation in the world frame, q1 = q_rel (x) q0, on the short arc */
+    double c0[4], qr[4];
+    armctl_rot_quat_conj(p->q0, c0);
+    armctl_rot_quat_mul(p->q1, c0, qr);
+    if (qr[0] < 0.0)
+        for (int i = 0; i < 4; i++) {
+            qr[i] = -qr[i];
+            p->q1[i] = -p->q1[i];
+        }
+    double sn = norm3(qr + 1);
+    p->theta = 2.0 * atan2(sn, qr[0]);
+    assert(p->theta >= 0.0 && p->theta <= ARMCTL_PI);   /* qr[0] >= 0: the short arc */
+    if (sn > 0.0) {
+        for (int i = 0; i < 3; i++)
+            p->axis[i] = qr[1 + i] / sn;
+    } else {
+        p->axis[0] = 1.0;
+        p->axis[1] = p->axis[2] = 0.0;
     }
-    p->flags = req->flags;
+    p->has_orient = 1;
+    return ARMCTL_OK;
+}
 
+/* Start, target and the schedule's length p->D: the warped shape's arc
+ * length, or theta for a pure re-orientation (the table itself is written
+ * once the whole plan is valid). */
+static int shape_length(armctl_path *p, const armctl_path_request *req)
+{
+    int rc;
     double d[3];
     for (int i = 0; i < 3; i++)
         d[i] = req->target_position[i] - req->start_position[i];
@@ -274,21 +284,25 @@ static int plan(armctl_path *p, const armctl_path_request *req)
         return fail(p, "target_position", ARMCTL_ENONFINITE);
     memcpy(p->start, req->start_position, sizeof p->start);
     memcpy(p->target, req->target_position, sizeof p->target);
-
-    /* ---- shape length (the table itself is written once the plan is valid) ---- */
     if (dist < ARMCTL_PATH_MIN_DISTANCE) {
         if (!p->has_orient || p->theta < ARMCTL_PATH_MIN_ANGLE)
             return fail(p, "target_position", ARMCTL_EINVAL);   /* nothing to do */
         p->pure_rot = 1;
         p->D = p->theta;
         memcpy(p->target, p->start, sizeof p->target);
-    } else {
-        p->pure_rot = 0;
-        if ((rc = warp(p, NULL, &p->D)))
-            return fail(p, "pos_profile", rc);
+        return ARMCTL_OK;
     }
+    p->pure_rot = 0;
+    if ((rc = warp(p, NULL, &p->D)))
+        return fail(p, "pos_profile", rc);
+    return ARMCTL_OK;
+}
 
-    /* ---- speed schedule ---- */
+/* The speed schedule over p->D: cruise speed (lowered by an angular limit
+ * that binds), ramp times and distances, row count. */
+static int solve_schedule(armctl_path *p, const armctl_path_request *req)
+{
+    int rc;
     const armctl_path_vel_profile *vp = &p->vel;
     double a = vp->acceleration, I = vp->shape_mean, L = p->D;
     double v0 = req->start_velocity, v1 = req->target_velocity, vmax = req->max_velocity;
@@ -322,6 +336,7 @@ static int plan(armctl_path *p, const armctl_path_request *req)
         vc = vlow;   /* rounding when d_min == L */
     if (vc > vmax)
         vc = vmax;
+    assert(vc >= vlow && vc <= vmax);   /* v0, v1 <= vmax was checked above */
     if (!(vc > 0.0))   /* only when a * L underflows (a denormal acceleration) */
         return fail(p, "vel_profile", ARMCTL_ERANGE);
     p->v0 = v0;
@@ -342,6 +357,18 @@ static int plan(armctl_path *p, const armctl_path_request *req)
     p->K = (int)ceil(steps - 1e-9);
     if (p->K < 1)
         p->K = 1;
+    return ARMCTL_OK;
+}
+
+/* Validate req and solve the plan into p (a copy of the caller's plan)
+ * without writing the shape table; p->err_arg names the bad field. */
+static int plan(armctl_path *p, const armctl_path_request *req)
+{
+    int rc;
+    p->err_arg = NULL;
+    if ((rc = validate(p, req)) || (rc = orientations(p, req)) || (rc = shape_length(p, req))
+        || (rc = solve_schedule(p, req)))
+        return rc;
     p->k = 0;
     p->seg = 0;
     p->planned = 1;
@@ -413,7 +440,8 @@ static void curve(const armctl_path *p, double s, double pos[3], double tan[3], 
         while (lo + 1 < hi && tb[4 * (lo + 1)] <= s)
             lo++;
     } else {
-        while (hi - lo > 1) {   /* invariant: tb[lo].s <= s, and s < tb[hi].s unless hi is last */
+        while (hi - lo > 1) {   /* tb[lo].s <= s, and s < tb[hi].s unless hi is last */
+            assert(tb[4 * lo] <= s && (s < tb[4 * hi] || hi == p->n_pts - 1));
             int mid = (lo + hi) / 2;
             if (tb[4 * mid] <= s)
                 lo = mid;
@@ -436,15 +464,6 @@ static void curve(const armctl_path *p, double s, double pos[3], double tan[3], 
     }
     for (int i = 0; i < 3; i++)
         tan[i] = len > 0.0 ? (b[1 + i] - a[1 + i]) / len : 0.0;
-}
-
-static double wrap_pi(double x)
-{
-    while (x > PATH_PI)
-        x -= 2.0 * PATH_PI;
-    while (x <= -PATH_PI)
-        x += 2.0 * PATH_PI;
-    return x;
 }
 
 /* armctl_path_sample with a segment hint (NULL: bisection). */
@@ -491,7 +510,7 @@ static int sample_hint(const armctl_path *p, double t, double row[], int *hint)
         || (rc = armctl_rot_quat_to_euler(qb, p->axes, eb)))
         return rc;
     for (int i = 0; i < 3; i++)
-        row[9 + i] = p->theta > 0.0 ? wrap_pi(eb[i] - ea[i]) / (fb - fa) * fdot : 0.0;
+        row[9 + i] = p->theta > 0.0 ? armctl_rot_wrap_angle(eb[i] - ea[i]) / (fb - fa) * fdot : 0.0;
     return ARMCTL_OK;
 }
 

@@ -14,13 +14,12 @@
  * (armctl_path_vel_ramp) reproduces abr_control's sampling. */
 #include "armctl/path.h"
 #include "armctl/la.h"
+#include "armctl/rot.h"   /* ARMCTL_PI */
 
 #include <assert.h>
 #include <math.h>
 #include <string.h>
 
-/* M_PI is not C99; spelled out to full precision. */
-#define PATH_PI 3.14159265358979323846
 #define PATH_SQRT2 1.41421356237309504880
 
 static void pos_clear(armctl_path_pos_profile *p, int kind, int n_sample_points)
@@ -40,7 +39,7 @@ static void pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
         break;
     case ARMCTL_PATH_POS_SIN:
         for (int i = 0; i < 3; i++)
-            out[i] = p->sin_on[i] ? sin(p->sin_cycles[i] * t * PATH_PI / 2.0) : t;
+            out[i] = p->sin_on[i] ? sin(p->sin_cycles[i] * t * ARMCTL_PI / 2.0) : t;
         break;
     case ARMCTL_PATH_POS_ELLIPSE: {
         /* y = b sqrt(1 - (t - 1/2)^2 / (1/4)); [u, w] = sqrt(2) [t, y] Rot(-pi/4)
@@ -64,7 +63,8 @@ static void pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
             memcpy(out, pp + 3 * (m - 1), 3 * sizeof(double));
             break;
         }
-        while (hi - lo > 1) {   /* invariant: tt[lo] <= t < tt[hi] */
+        while (hi - lo > 1) {
+            assert(tt[lo] <= t && t < tt[hi]);
             int mid = (lo + hi) / 2;
             if (tt[mid] <= t)
                 lo = mid;
@@ -286,7 +286,7 @@ int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double accel
     v->g_eh = exp(-v->g_h);
     v->g_den = -expm1(-v->g_h);
     v->g_erf = erf(n_sigma / PATH_SQRT2);
-    v->g_k = sqrt(PATH_PI / 2.0) / n_sigma;
+    v->g_k = sqrt(ARMCTL_PI / 2.0) / n_sigma;
     v->shape_mean = armctl_path_vel_shape_integral(v, 1.0);
     return ARMCTL_OK;
 }

@@ -53,6 +53,20 @@ static void axes_ijk(const rot_axes *a, int *i, int *j, int *k)
     *k = NEXT_AXIS[*i - a->parity + 1];
 }
 
+double armctl_rot_wrap_angle(double a)
+{
+    if (a >= -ARMCTL_PI && a < ARMCTL_PI)
+        return a;   /* no round trip through a + pi, so in-range angles stay exact */
+    double w = fmod(a + ARMCTL_PI, 2.0 * ARMCTL_PI);   /* in (-2pi, 2pi), NaN for Inf */
+    if (w < 0.0)
+        w += 2.0 * ARMCTL_PI;
+    w -= ARMCTL_PI;
+    if (w >= ARMCTL_PI)   /* w + 2pi rounded up to 2pi: a sat just below an odd multiple of pi */
+        w = -ARMCTL_PI;
+    assert(isnan(w) || (w >= -ARMCTL_PI && w < ARMCTL_PI));
+    return w;
+}
+
 void armctl_rot_quat_mul(const double a[4], const double b[4], double out[4])
 {
     assert(a && b && out);

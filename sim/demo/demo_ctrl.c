@@ -5,14 +5,7 @@
 #include <math.h>
 #include <stddef.h>
 
-double demo_wrap_angle(double a)
-{
-    const double pi = 3.14159265358979323846;
-    double w = fmod(a + pi, 2.0 * pi);   /* in (-2pi, 2pi) */
-    if (w < 0.0)
-        w += 2.0 * pi;
-    return w - pi;
-}
+#include "armctl/rot.h"   /* armctl_rot_wrap_angle */
 
 int demo_pd_control(const armctl_model *m, const demo_pd_config *cfg, const double q[],
                     const double dq[], const double q_target[], double u[])
@@ -36,7 +29,7 @@ int demo_pd_control(const armctl_model *m, const demo_pd_config *cfg, const doub
     if (cfg->gravity)
         m->g(q, g);
     for (i = 0; i < n; ++i) {
-        double e = demo_wrap_angle(q_target[i] - q[i]);   /* joint error, rad */
+        double e = armctl_rot_wrap_angle(q_target[i] - q[i]);   /* joint error, rad */
         double ui = cfg->kp[i] * e - cfg->kv[i] * dq[i] + (cfg->gravity ? g[i] : 0.0);
         if (!isfinite(ui)) {
             for (i = 0; i < n; ++i)

@@ -5,7 +5,7 @@
  * Simpler than abr_control's Joint controller on purpose: u = kp (q* - q)
  * - kv dq + g(q) with no M(q) scaling, the smallest law that shows what
  * gravity compensation does; the real joint controller belongs in core/.
- * The joint error is wrapped to [-pi, pi) as in abr_control. */
+ * The joint error is wrapped to [-pi, pi) as in abr_control (armctl_rot_wrap_angle). */
 #ifndef DEMO_CTRL_H
 #define DEMO_CTRL_H
 
@@ -25,8 +25,5 @@ typedef struct demo_pd_config {
 int demo_pd_control(const armctl_model *m, const demo_pd_config *cfg,
                     const double q[] /* ndof */, const double dq[] /* ndof */,
                     const double q_target[] /* ndof */, double u[] /* ndof */);
-
-/* Angle a wrapped to [-pi, pi). */
-double demo_wrap_angle(double a);
 
 #endif

@@ -12,6 +12,7 @@
 #include "armctl/path.h"
 #include "armctl/rot.h"
 #include "alloc_count.h"
+#include "testutil.h"
 
 /* |a - b| <= tol, printing both values on failure (cmocka 1.1 has no double assert). */
 #define assert_near(a, b, tol) do { double a_ = (a), b_ = (b); \
@@ -45,9 +46,9 @@ static void test_pos_profiles(void **state)
     assert_int_equal(armctl_path_pos_sin(&p, "xz", cyc, 100), ARMCTL_OK);
     assert_true(cyc[0] == 2.0 && cyc[1] == 1.0 && cyc[2] == 3.0);
     assert_int_equal(armctl_path_pos_step(&p, 0.5, out), ARMCTL_OK);
-    assert_near(out[0], sin(5.0 * 0.5 * 3.14159265358979323846 / 2.0), 1e-15);
+    assert_near(out[0], sin(5.0 * 0.5 * ARMCTL_PI / 2.0), 1e-15);
     assert_near(out[1], 0.5, 0.0);
-    assert_near(out[2], sin(9.0 * 0.5 * 3.14159265358979323846 / 2.0), 1e-15);
+    assert_near(out[2], sin(9.0 * 0.5 * ARMCTL_PI / 2.0), 1e-15);
     double bad[3] = { 1.5, 1.0, 1.0 };
     assert_int_equal(armctl_path_pos_sin(&p, "x", bad, 100), ARMCTL_EINVAL);
     assert_string_equal(p.err_arg, "cycles");
@@ -264,7 +265,7 @@ static void test_reorientation(void **state)
     r.orientation = ARMCTL_PATH_ORIENT_EULER;
     memset(r.start_orientation, 0, sizeof r.start_orientation);
     memset(r.target_orientation, 0, sizeof r.target_orientation);
-    r.target_orientation[2] = 1.5707963267948966;   /* Euler rxyz (0,0,0) -> (0,0,pi/2) */
+    r.target_orientation[2] = (ARMCTL_PI / 2);   /* Euler rxyz (0,0,0) -> (0,0,pi/2) */
     r.max_velocity = 1.0;   /* rad/s */
     assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
     assert_int_equal(armctl_path_row_len(&p), 12);
@@ -288,8 +289,8 @@ static void test_reorientation(void **state)
         }
     }
     assert_near(prev, 0.0, 1e-12);
-    assert_near(row[8], 1.5707963267948966, 1e-12);
-    assert_near(integ, 1.5707963267948966, 1e-6);
+    assert_near(row[8], (ARMCTL_PI / 2), 1e-12);
+    assert_near(integ, (ARMCTL_PI / 2), 1e-6);
 }
 
 static void test_bad_input(void **state)
@@ -448,15 +449,6 @@ static void test_sample_matches_next_and_write(void **state)
 
 /* ---- angular speed limit --------------------------------------------- */
 
-/* Deterministic uniform in [0, 1) (xorshift64*), so the random cases repeat. */
-static double urand(unsigned long long *st)
-{
-    *st ^= *st >> 12;
-    *st ^= *st << 25;
-    *st ^= *st >> 27;
-    return (double)((*st * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
-}
-
 /* Stream the whole plan from row 0; returns the peak |omega| (columns 9..11)
  * and leaves the last row in last. */
 static double stream_peak_omega(armctl_path *p, double last[12])
@@ -477,7 +469,7 @@ static void set_short_turn(armctl_path_request *r, double dist)
     armctl_path_request_default(r);
     r->target_position[0] = dist;
     r->orientation = ARMCTL_PATH_ORIENT_EULER;
-    r->target_orientation[2] = 1.5707963267948966;
+    r->target_orientation[2] = (ARMCTL_PI / 2);
 }
 
 static void test_angular_limit_short_turn(void **state)
@@ -496,11 +488,11 @@ static void test_angular_limit_short_turn(void **state)
     double after = stream_peak_omega(&p, last);
     assert_true(after <= 1.0 + 1e-9);
     assert_near(after, 1.0, 1e-12);   /* it cruises at the limit */
-    assert_near(armctl_path_cruise_velocity(&p), 1e-3 / 1.5707963267948966, 1e-15);
+    assert_near(armctl_path_cruise_velocity(&p), 1e-3 / (ARMCTL_PI / 2), 1e-15);
     assert_true(last[0] == 1e-3 && last[1] == 0.0 && last[2] == 0.0);
-    assert_near(last[8], 1.5707963267948966, 1e-12);
+    assert_near(last[8], (ARMCTL_PI / 2), 1e-12);
     /* turning pi/2 at <= 1 rad/s takes at least pi/2 s */
-    assert_true(armctl_path_time_to_converge(&p) >= 1.5707963267948966);
+    assert_true(armctl_path_time_to_converge(&p) >= (ARMCTL_PI / 2));
 }
 
 /* Many small moves with large turns, over three shapes, two ramps, Euler and
@@ -545,15 +537,15 @@ static void test_angular_limit_random(void **state)
             r.target_position[i] = r.start_position[i] + dist * dir[i] / dn;
         }
         /* random start (Shoemake), then a turn of 0.5 .. pi - 1e-3 rad about a random axis */
-        double u1 = urand(&st), u2 = 2.0 * 3.14159265358979323846 * urand(&st),
-               u3 = 2.0 * 3.14159265358979323846 * urand(&st);
+        double u1 = urand(&st), u2 = 2.0 * ARMCTL_PI * urand(&st),
+               u3 = 2.0 * ARMCTL_PI * urand(&st);
         q0[0] = sqrt(u1) * cos(u3);
         q0[1] = sqrt(1.0 - u1) * sin(u2);
         q0[2] = sqrt(1.0 - u1) * cos(u2);
         q0[3] = sqrt(u1) * sin(u3);
         for (int i = 0; i < 3; i++)
             ax[i] = urand(&st) - 0.5;
-        double angle = 0.5 + (3.14159265358979323846 - 0.5 - 1e-3) * urand(&st);
+        double angle = 0.5 + (ARMCTL_PI - 0.5 - 1e-3) * urand(&st);
         assert_int_equal(armctl_rot_quat_from_axis_angle(ax, angle, qr), ARMCTL_OK);
         armctl_rot_quat_mul(qr, q0, q1);
         if (c % 2) {
@@ -673,7 +665,7 @@ static void test_angular_limit_bad_input(void **state)
         }
 
     /* end speeds above v_eff = w L / theta (below max_velocity, which used to be the check) */
-    const double veff = 1e-3 / 1.5707963267948966;
+    const double veff = 1e-3 / (ARMCTL_PI / 2);
     r.max_angular_velocity = 1.0;
     r.start_velocity = 1.01 * veff;
     assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
@@ -709,7 +701,7 @@ static void test_angular_limit_bad_input(void **state)
     assert_true(p.pure_rot);
     assert_true(armctl_path_cruise_velocity(&p) == 0.5);
     assert_true(stream_peak_omega(&p, last) <= 0.5 + 1e-9);
-    assert_near(last[8], 1.5707963267948966, 1e-12);
+    assert_near(last[8], (ARMCTL_PI / 2), 1e-12);
 }
 
 static void test_no_allocation(void **state)

@@ -11,16 +11,9 @@
 #include <string.h>
 
 #include "armctl/rot.h"
+#include "testutil.h"
 
 #define TOL 1e-12
-#define PI 3.14159265358979323846
-
-/* xorshift64*: deterministic uniform doubles in [0, 1); state lives in the test */
-static double urand(unsigned long long *s)
-{
-    *s ^= *s >> 12; *s ^= *s << 25; *s ^= *s >> 27;
-    return (double)((*s * 2685821657736338717ULL) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 static void elem(char axis, double a, double R[9])
 {
@@ -60,15 +53,6 @@ static void compose(const char *code, const double e[3], double R[9])
         mul3(C, B, T);
         mul3(T, A, R);
     }
-}
-
-static double maxdiff(const double *a, const double *b, int n)
-{
-    double m = 0;
-    for (int i = 0; i < n; i++)
-        if (fabs(a[i] - b[i]) > m)
-            m = fabs(a[i] - b[i]);
-    return m;
 }
 
 /* distance between two quaternions as rotations (q and -q are equal) */
@@ -120,6 +104,44 @@ static void test_axes_names(void **state)
     assert_int_equal(armctl_rot_axes_from_string("RXYZ"), ARMCTL_EINVAL);
     assert_int_equal(armctl_rot_axes_from_string(""), ARMCTL_EINVAL);
     assert_int_equal(armctl_rot_axes_from_string(NULL), ARMCTL_EINVAL);
+}
+
+/* With a length, a code is exactly its bytes: a NUL inside or a longer or
+ * shorter buffer is not a code (Python passes "rxyz\0junk" with len 9). */
+static void test_axes_from_chars(void **state)
+{
+    (void)state;
+    static const char junk[] = "rxyz\0junk";
+    assert_int_equal(armctl_rot_axes_from_string(junk), armctl_rot_axes_from_string("rxyz"));
+    assert_int_equal(armctl_rot_axes_from_chars(junk, sizeof junk - 1), ARMCTL_EINVAL);
+    assert_int_equal(armctl_rot_axes_from_chars(junk, 5), ARMCTL_EINVAL);   /* "rxyz\0" */
+    assert_int_equal(armctl_rot_axes_from_chars(junk, 3), ARMCTL_EINVAL);   /* "rxy" */
+    assert_int_equal(armctl_rot_axes_from_chars(junk, 0), ARMCTL_EINVAL);
+    assert_int_equal(armctl_rot_axes_from_chars(NULL, 4), ARMCTL_EINVAL);
+    assert_int_equal(armctl_rot_axes_from_chars("rxyzsxyz", 4), armctl_rot_axes_from_string("rxyz"));
+    for (int a = 0; a < ARMCTL_ROT_NAXES; a++)
+        assert_int_equal(armctl_rot_axes_from_chars(armctl_rot_axes_name(a), 4), a);
+}
+
+/* [-pi, pi): in-range angles unchanged bit for bit, pi itself goes to -pi,
+ * multiples of 2pi come back, NaN and Inf give NaN. */
+static void test_wrap_angle(void **state)
+{
+    (void)state;
+    const double in_range[] = {0.0, -0.0, 1.0, -3.0, -ARMCTL_PI, 3.1415926535897927};
+    for (size_t i = 0; i < sizeof in_range / sizeof in_range[0]; i++)
+        assert_true(armctl_rot_wrap_angle(in_range[i]) == in_range[i]);
+    assert_true(armctl_rot_wrap_angle(ARMCTL_PI) == -ARMCTL_PI);
+    unsigned long long st = 7;
+    for (int k = 0; k < 10000; k++) {
+        const double a = (urand(&st) - 0.5) * 200.0, w = armctl_rot_wrap_angle(a);
+        assert_true(w >= -ARMCTL_PI && w < ARMCTL_PI);
+        const double turns = (a - w) / (2.0 * ARMCTL_PI);
+        assert_true(fabs(turns - round(turns)) < 1e-12);
+    }
+    assert_true(isnan(armctl_rot_wrap_angle(NAN)));
+    assert_true(isnan(armctl_rot_wrap_angle(INFINITY)));
+    assert_true(isnan(armctl_rot_wrap_angle(-INFINITY)));
 }
 
 static void test_quat_mul_conj(void **state)
@@ -178,7 +200,7 @@ static void test_mat_quat_round_trip(void **state)
     const double axes[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
     for (int a = 0; a < 4; a++) {
         double q[4], R[9], q2[4];
-        assert_int_equal(armctl_rot_quat_from_axis_angle(axes[a], PI, q), ARMCTL_OK);
+        assert_int_equal(armctl_rot_quat_from_axis_angle(axes[a], ARMCTL_PI, q), ARMCTL_OK);
         armctl_rot_quat_to_mat(q, R);
         assert_int_equal(armctl_rot_mat_to_quat(R, q2), ARMCTL_OK);
         assert_true(qdist(q, q2) < TOL);
@@ -224,7 +246,7 @@ static void test_euler_all_codes(void **state)
         for (int t = 0; t < 100; t++) {
             double e[3], R[9], Rref[9], e2[3], R2[9], q[4], Rq[9], e3[3];
             for (int i = 0; i < 3; i++)
-                e[i] = (2 * urand(&s) - 1) * PI;
+                e[i] = (2 * urand(&s) - 1) * ARMCTL_PI;
             assert_int_equal(armctl_rot_euler_to_mat(e, a, R), ARMCTL_OK);
             compose(code, e, Rref);
             assert_true(maxdiff(R, Rref, 9) < TOL);
@@ -261,13 +283,13 @@ static void test_gimbal_lock(void **state)
     for (int a = 0; a < ARMCTL_ROT_NAXES; a++) {
         const char *code = armctl_rot_axes_name(a);
         const int proper = code[1] == code[3]; /* e.g. zyz: lock at 0 and pi */
-        const double mids[2] = {proper ? 0.0 : PI / 2, proper ? PI : -PI / 2};
+        const double mids[2] = {proper ? 0.0 : ARMCTL_PI / 2, proper ? ARMCTL_PI : -ARMCTL_PI / 2};
         for (int m = 0; m < 2; m++)
             for (int t = 0; t < 20; t++) {
                 double e[3], R[9], e2[3], R2[9];
-                e[0] = (2 * urand(&s) - 1) * PI;
+                e[0] = (2 * urand(&s) - 1) * ARMCTL_PI;
                 e[1] = mids[m];
-                e[2] = (2 * urand(&s) - 1) * PI;
+                e[2] = (2 * urand(&s) - 1) * ARMCTL_PI;
                 compose(code, e, R);
                 assert_int_equal(armctl_rot_mat_to_euler(R, a, e2), ARMCTL_OK);
                 /* transformations.py's convention: all of the coupled angle goes in
@@ -431,7 +453,8 @@ static void test_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_axes_names),  cmocka_unit_test(test_quat_mul_conj),
+        cmocka_unit_test(test_axes_names),  cmocka_unit_test(test_axes_from_chars),
+        cmocka_unit_test(test_wrap_angle),  cmocka_unit_test(test_quat_mul_conj),
         cmocka_unit_test(test_mat_quat_round_trip), cmocka_unit_test(test_euler_all_codes),
         cmocka_unit_test(test_gimbal_lock), cmocka_unit_test(test_slerp),
         cmocka_unit_test(test_rotvec),      cmocka_unit_test(test_errors),

@@ -32,6 +32,7 @@
 #include <mujoco/mujoco.h>
 
 #include "armctl/model.h"
+#include "armctl/rot.h"    /* ARMCTL_PI */
 #include "bench_timing.h"  /* the clock and median/p99 every bench line shares */
 
 #ifndef ARM_DESC
@@ -195,7 +196,7 @@ int main(int argc, char **argv)
     }
     for (k = 0; k < NSTATES; k++)
         for (i = 0; i < b.n; i++) {
-            b.q[k][i] = uniform(&rng, -3.141592653589793, 3.141592653589793);
+            b.q[k][i] = uniform(&rng, -ARMCTL_PI, ARMCTL_PI);
             if (b.arm->joint_types[i] == ARMCTL_JOINT_SLIDE) b.q[k][i] *= 0.1;
             b.dq[k][i] = uniform(&rng, -2.0, 2.0);
         }

@@ -17,10 +17,17 @@
 
 #include "armctl/status.h"
 
+/* pi to full double precision (M_PI is not C99): the one definition the
+ * core, the demo and the tests use. */
+#define ARMCTL_PI 3.14159265358979323846
+
 /* Number of Euler axis codes (the length of ARMCTL_ROT_AXES_LIST in
  * armctl/xmacro.h, checked by rot.c); valid ids are 0 .. ARMCTL_ROT_NAXES-1. */
 #define ARMCTL_ROT_NAXES 24
 
+/* Angle a (rad) wrapped to [-pi, pi), abr_control's range; a already in that
+ * range is returned unchanged (bit for bit). NaN for NaN or infinite a. */
+double armctl_rot_wrap_angle(double a);
 /* Hamilton product out = a (x) b; out may alias a or b. */
 void armctl_rot_quat_mul(const double a[4], const double b[4], double out[4]);
 /* Conjugate out = [w, -x, -y, -z]; out may alias q. */
