@@ -52,6 +52,10 @@ def test_mirrors_are_size_checked():
     from armctl import arms
     _ffi.check_struct("armctl_model", arms._Model)
     _ffi.check_struct("armctl_path_request", _cpath.Request)
+    _ffi.check_enum("ARMCTL_FRAME_", arms.KINDS)
+    _ffi.check_enum("ARMCTL_JOINT_", arms.JOINT_TYPES)
+    with pytest.raises(RuntimeError, match="ARMCTL_FRAME_JOINT is 2 in C, not 1"):
+        _ffi.check_enum("ARMCTL_FRAME_", ("body", "joint", "com", "site"))
 
     class Short(ctypes.Structure):
         _fields_ = [(f, t) for f, t in arms._Model._fields_[:-1]]

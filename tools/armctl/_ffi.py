@@ -76,6 +76,15 @@ def check_struct(cname, mirror):
                            % (cname, want, ctypes.sizeof(mirror), mirror.__qualname__))
 
 
+def check_enum(prefix, names):
+    """RuntimeError unless the C constant prefix + NAME (upper case) is i for the
+    i-th of names (a Python mirror of a C enum, by value)."""
+    for i, n in enumerate(names):
+        if const(prefix + n.upper()) != i:
+            raise RuntimeError("armctl: %s%s is %d in C, not %d as its Python mirror says"
+                               % (prefix, n.upper(), const(prefix + n.upper()), i))
+
+
 class Binding:
     """A module's C functions: `protos` {name: ([argtypes], restype)} set on
     libarmctl.so (or the CDLL `loader()` returns) on first use of `.lib`, after

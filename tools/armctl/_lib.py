@@ -17,6 +17,11 @@ def build_dir():
     return pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build")).resolve()
 
 
+def built():
+    """Whether libarmctl.so is in the build tree."""
+    return (build_dir() / "libarmctl.so").exists()
+
+
 def lib():
     """The loaded libarmctl.so (ctypes.CDLL); raises OSError naming the path if it is not built."""
     global _lib

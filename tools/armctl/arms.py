@@ -56,7 +56,7 @@ _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp,
 class _Model(ctypes.Structure):
     """Mirror of armctl_model (core/include/armctl/model.h), one row per field in
     the header's order; its size is checked against the C's sizeof(armctl_model)
-    before the first arm is read (_ffi.check_struct)."""
+    before the first arm is read (_check_mirrors)."""
     _fields_ = [
         # ---- armctl_model fields, in model.h order --------------------------
         ("name", ctypes.c_char_p),
@@ -89,22 +89,23 @@ class _Model(ctypes.Structure):
     ]
 
 
-# Frame kinds and joint types by C name (model.h's enums; the values are read from the C).
-_FRAME_KINDS = {"ARMCTL_FRAME_BODY": "body", "ARMCTL_FRAME_COM": "com",
-                "ARMCTL_FRAME_JOINT": "joint", "ARMCTL_FRAME_SITE": "site"}
-_JOINT_TYPES = {"ARMCTL_JOINT_HINGE": "hinge", "ARMCTL_JOINT_SLIDE": "slide"}
-KINDS = tuple(_FRAME_KINDS.values())
-_enums = {}
+# Mirrors of model.h's enums: the name of each value, in value order.
+KINDS = ("body", "com", "joint", "site")   # ARMCTL_FRAME_BODY ... ARMCTL_FRAME_SITE
+JOINT_TYPES = ("hinge", "slide")           # ARMCTL_JOINT_HINGE, ARMCTL_JOINT_SLIDE
+_checked = []
 
 
-def _core_view():
-    """({C value: frame kind}, {C value: joint type}); the first call also checks
-    _Model's size against the C's, before any descriptor is read through it."""
-    if not _enums:
-        _ffi.check_struct("armctl_model", _Model)
-        _enums["kinds"] = {_ffi.const(c): k for c, k in _FRAME_KINDS.items()}
-        _enums["joints"] = {_ffi.const(c): j for c, j in _JOINT_TYPES.items()}
-    return _enums["kinds"], _enums["joints"]
+def _check_mirrors():
+    """_Model's size and the two enum mirrors against the C, once, before any
+    descriptor is read. An arm can be used from the cache with no core build
+    ($ARMCTL_BUILD without libarmctl.so); then there is no C to compare with
+    here, and the tests' check (tests/python/test_ffi.py) is what holds."""
+    if _checked or not _lib.built():
+        return
+    _ffi.check_struct("armctl_model", _Model)
+    _ffi.check_enum("ARMCTL_FRAME_", KINDS)
+    _ffi.check_enum("ARMCTL_JOINT_", JOINT_TYPES)
+    _checked.append(True)
 
 
 def _codegen():
@@ -122,7 +123,7 @@ def cache_root():
 
 
 def _read_hash(so, name):
-    _core_view()
+    _check_mirrors()
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
@@ -208,7 +209,7 @@ class Arm:
     an unknown frame name raises KeyError listing the frames."""
 
     def __init__(self, lib, name, source, ee="EE"):
-        kinds, jtypes = _core_view()
+        _check_mirrors()
         self._lib = lib
         self._d = _Model.in_dll(lib, name + "_model")
         d = self._d
@@ -217,11 +218,11 @@ class Arm:
         self.source = source
         self.ee_site = ee
         self.frames = [d.frame_names[i].decode() for i in range(d.nframes)]
-        self.frame_kinds = [kinds[d.frame_kinds[i]] for i in range(d.nframes)]
+        self.frame_kinds = [KINDS[d.frame_kinds[i]] for i in range(d.nframes)]
         self._fid = {f: i for i, f in enumerate(self.frames)}
         self.ee_frame = self.frames[d.ee_frame]
         self.joint_names = [d.joint_names[i].decode() for i in range(n)]
-        self.joint_types = [jtypes[d.joint_types[i]] for i in range(n)]
+        self.joint_types = [JOINT_TYPES[d.joint_types[i]] for i in range(n)]
         self.joint_limited = np.array([bool(d.joint_limited[i]) for i in range(n)])
         self.q_min = np.array([d.q_min[i] for i in range(n)])
         self.q_max = np.array([d.q_max[i] for i in range(n)])
