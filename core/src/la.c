@@ -1,14 +1,20 @@
 /* armctl_la: dense linear algebra for matrices of at most ARMCTL_NMAX = 16.
  *
  * Plain triple loops, no blocking: at this size they are as fast as anything
- * and easy to audit. Scratch lives in fixed stack arrays bounded by NMAX
- * (the largest, in the SVD, is 3 x 16 x 16 doubles), so callers never size a
- * work buffer. Singularity thresholds are relative to the rounding error the
+ * and easy to audit. Singularity thresholds are relative to the rounding error the
  * factorisation itself commits (n * eps * scale), so a matrix is called
  * singular exactly when its answer would be rounding noise. The SVD is
  * one-sided Jacobi: slower than Golub-Kahan for big matrices but at 16 x 16
  * it costs microseconds and gives small singular values to high relative
- * accuracy, which the pseudo-inverse's cut-off depends on. */
+ * accuracy, which the pseudo-inverse's cut-off depends on.
+ *
+ * Stack: the small fixed arrays (vectors of NMAX, one NMAX x NMAX factor in
+ * det / inv / inv_spd) keep every frame under ARMCTL_LA_FRAME_MAX bytes
+ * (la.h; the build's $(BUILD)/core/stack.txt lists each function's frame and
+ * tests/unit/test_stack.c holds the bound). The SVD and the pseudo-inverse
+ * need several matrices at once, so they take caller work memory sized by
+ * armctl_la_svd_work / armctl_la_pinv_work (acados' *_work style) instead of
+ * putting ~10 KB on the stack. */
 #include "armctl/la.h"
 
 #include <assert.h>
@@ -429,13 +435,30 @@ int armctl_la_det(const double A[], int n, double *det)
 int armctl_la_inv(const double A[], int n, double X[])
 {
     assert(A && X);
-    double LU[NMAX * NMAX], I[NMAX * NMAX];
+    double LU[NMAX * NMAX];
     int piv[NMAX], sign;
     const int rc = armctl_la_lu(A, n, LU, piv, &sign);
     if (rc)
         return rc;
-    armctl_la_identity(n, I);
-    return armctl_la_lu_solve(LU, piv, n, I, n, X);
+    /* column c of A^{-1} solves A x = e_c; one column at a time keeps the
+     * frame to one factor (no identity matrix on the stack) */
+    double x[NMAX];
+    for (int c = 0; c < n; c++) {
+        for (int i = 0; i < n; i++)
+            x[i] = (piv[i] == c) ? 1.0 : 0.0;
+        for (int i = 0; i < n; i++)
+            x[i] -= armctl_la_dot(LU + (size_t)i * n, x, i);
+        for (int i = n - 1; i >= 0; i--) {
+            const double *ui = LU + (size_t)i * n;
+            double t = x[i];
+            for (int j = i + 1; j < n; j++)
+                t -= ui[j] * x[j];
+            x[i] = t / ui[i];
+        }
+        for (int i = 0; i < n; i++)
+            X[(size_t)i * n + c] = x[i];
+    }
+    return ARMCTL_OK;
 }
 
 /* ---- SVD (one-sided Jacobi) ---------------------------------------------- */
@@ -540,9 +563,17 @@ static int jacobi_svd_tall(double W[], int m, int n, double U[], double s[], dou
     return ARMCTL_OK;
 }
 
-int armctl_la_svd(const double A[], int m, int n, double U[], double s[], double V[])
+size_t armctl_la_svd_work(int m, int n)
 {
-    assert(A && U && s && V);
+    if (bad_size(m) || bad_size(n))
+        return 0;
+    return (size_t)m * (size_t)n; /* the scaled copy of A (or A^T) Jacobi rotates */
+}
+
+int armctl_la_svd(const double A[], int m, int n, double U[], double s[], double V[],
+                  double work[])
+{
+    assert(A && U && s && V && work);
     if (bad_size(m) || bad_size(n))
         return ARMCTL_ESIZE;
     if (!armctl_la_all_finite(A, m * n))
@@ -556,44 +587,50 @@ int armctl_la_svd(const double A[], int m, int n, double U[], double s[], double
     int ex = 0;
     if (amax > 0.0)
         frexp(amax, &ex);
-    double W[NMAX * NMAX], Vt[NMAX * NMAX], Ut[NMAX * NMAX];
+    double *W = work; /* m x n (or n x m), armctl_la_svd_work doubles */
     int rc;
     if (m >= n) {
         for (int i = 0; i < m * n; i++)
             W[i] = ldexp(A[i], -ex);
-        rc = jacobi_svd_tall(W, m, n, U, s, Vt); /* U m x n, Vt n x n */
-        if (rc)
-            return rc;
-        armctl_la_copy(Vt, n * n, V);
+        rc = jacobi_svd_tall(W, m, n, U, s, V); /* U m x n, V n x n */
     } else {
-        /* A^T = U' S V'^T (n x m, tall) gives A = V' S U'^T: U = V', V = U' */
+        /* A^T = U' S V'^T (n x m, tall) gives A = V' S U'^T: U = V' (m x m), V = U' (n x m) */
         for (int i = 0; i < m; i++)
             for (int j = 0; j < n; j++)
                 W[(size_t)j * m + i] = ldexp(A[(size_t)i * n + j], -ex);
-        rc = jacobi_svd_tall(W, n, m, Ut, s, Vt); /* Ut n x m, Vt m x m */
-        if (rc)
-            return rc;
-        armctl_la_copy(Vt, m * m, U);
-        armctl_la_copy(Ut, n * m, V);
+        rc = jacobi_svd_tall(W, n, m, V, s, U);
     }
+    if (rc)
+        return rc;
     const int p = m < n ? m : n;
     for (int j = 0; j < p; j++)
         s[j] = ldexp(s[j], ex);
     return ARMCTL_OK;
 }
 
-int armctl_la_pinv(const double A[], int m, int n, double rcond, double X[])
+size_t armctl_la_pinv_work(int m, int n)
 {
-    assert(A && X);
+    if (bad_size(m) || bad_size(n))
+        return 0;
+    const size_t p = (size_t)(m < n ? m : n);
+    return (size_t)m * p + (size_t)n * p + p + armctl_la_svd_work(m, n); /* U, V, s, svd's */
+}
+
+int armctl_la_pinv(const double A[], int m, int n, double rcond, double X[], double work[])
+{
+    assert(A && X && work);
     if (bad_size(m) || bad_size(n))
         return ARMCTL_ESIZE;
     if (!(rcond >= 0.0))
         return ARMCTL_EINVAL;
-    double U[NMAX * NMAX], V[NMAX * NMAX], s[NMAX];
-    const int rc = armctl_la_svd(A, m, n, U, s, V);
+    const int p = m < n ? m : n;
+    double *U = work;                       /* m x p */
+    double *V = U + (size_t)m * p;          /* n x p */
+    double *s = V + (size_t)n * p;          /* p */
+    double *sw = s + p;                     /* armctl_la_svd_work(m, n) */
+    const int rc = armctl_la_svd(A, m, n, U, s, V, sw);
     if (rc)
         return rc;
-    const int p = m < n ? m : n;
     const double cut = rcond * s[0]; /* s[0] = max(s) */
     /* X = sum over kept j of v_j u_j^T / s_j */
     for (int i = 0; i < n * m; i++)

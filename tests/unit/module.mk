@@ -4,3 +4,7 @@
 TEST_OBJS_test_noalloc   += $(ALLOC_COUNT_OBJ) $(ARMS_DIR)/ur5/libur5.a
 TEST_LIBS_test_noalloc   += $(ALLOC_COUNT_LDFLAGS)
 TEST_CFLAGS_test_noalloc += $(ALLOC_COUNT_CFLAGS) -I$(ARMS_DIR)/ur5
+
+# test_stack reads the -fstack-usage reports core/module.mk builds.
+TEST_CFLAGS_test_stack += -DSTACK_CORE='"$(STACK_CORE)"' -DSTACK_ARMS='"$(STACK_ARMS)"'
+$(BUILD)/tests/test_stack: $(STACK_CORE) $(STACK_ARMS)

@@ -17,6 +17,8 @@
 
 #define N ARMCTL_NMAX
 #define TOL 1e-12
+/* pinv's work at 16 x 16: U, V, s and svd's copy of A (armctl_la_pinv_work(16, 16) = 784) */
+#define WORK_MAX (3 * N * N + N)
 
 static double urand(unsigned long long *s)
 {
@@ -282,8 +284,8 @@ static void test_lu_det_inv(void **state)
 static void check_svd_pinv(const double A[], int m, int n, double tol, double ptol)
 {
     const int p = m < n ? m : n;
-    double U[N * N], s[N], V[N * N], US[N * N], R[N * N], G[N * N], I[N * N];
-    assert_int_equal(armctl_la_svd(A, m, n, U, s, V), ARMCTL_OK);
+    double U[N * N], s[N], V[N * N], US[N * N], R[N * N], G[N * N], I[N * N], WK[WORK_MAX];
+    assert_int_equal(armctl_la_svd(A, m, n, U, s, V, WK), ARMCTL_OK);
     const double scale = s[0] > 0 ? s[0] : 1.0;
     for (int j = 0; j < p; j++) {
         assert_true(s[j] >= 0);
@@ -302,7 +304,7 @@ static void check_svd_pinv(const double A[], int m, int n, double tol, double pt
     assert_true(maxdiff(G, I, p * p) < tol);
 
     double X[N * N], AX[N * N], AXA[N * N], XA[N * N], XAX[N * N], T[N * N];
-    assert_int_equal(armctl_la_pinv(A, m, n, 1e-15, X), ARMCTL_OK);
+    assert_int_equal(armctl_la_pinv(A, m, n, 1e-15, X, WK), ARMCTL_OK);
     armctl_la_mul(A, X, m, n, m, AX);
     armctl_la_mul(AX, A, m, m, n, AXA);
     assert_true(maxdiff(AXA, A, m * n) < ptol * scale);
@@ -318,6 +320,7 @@ static void check_svd_pinv(const double A[], int m, int n, double tol, double pt
 
 static void test_svd_pinv(void **state)
 {
+    double WK[WORK_MAX];
     (void)state;
     unsigned long long s = 5;
     double A[N * N];
@@ -341,27 +344,28 @@ static void test_svd_pinv(void **state)
     /* analytic: diag(3, -2) has singular values 3, 2 */
     const double D[4] = {3, 0, 0, -2};
     double U[4], sv[2], V[4];
-    assert_int_equal(armctl_la_svd(D, 2, 2, U, sv, V), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(D, 2, 2, U, sv, V, WK), ARMCTL_OK);
     assert_true(sv[0] == 3.0 && sv[1] == 2.0);
     /* rcond cut: s <= rcond * s_max is zeroed, exactly as numpy */
     const double D3[9] = {4, 0, 0, 0, 2, 0, 0, 0, 1};
     double X[9];
-    assert_int_equal(armctl_la_pinv(D3, 3, 3, 0.25, X), ARMCTL_OK);
+    assert_int_equal(armctl_la_pinv(D3, 3, 3, 0.25, X, WK), ARMCTL_OK);
     assert_true(X[0] == 0.25 && X[4] == 0.5 && X[8] == 0.0);
-    assert_int_equal(armctl_la_pinv(D3, 3, 3, 0.2499, X), ARMCTL_OK);
+    assert_int_equal(armctl_la_pinv(D3, 3, 3, 0.2499, X, WK), ARMCTL_OK);
     assert_true(X[8] == 1.0);
-    assert_int_equal(armctl_la_pinv(D3, 3, 3, -1.0, X), ARMCTL_EINVAL);
-    assert_int_equal(armctl_la_pinv(D3, 3, 3, NAN, X), ARMCTL_EINVAL);
+    assert_int_equal(armctl_la_pinv(D3, 3, 3, -1.0, X, WK), ARMCTL_EINVAL);
+    assert_int_equal(armctl_la_pinv(D3, 3, 3, NAN, X, WK), ARMCTL_EINVAL);
     /* huge and tiny scales: no overflow in squared column norms */
     double Hg[4] = {1e300, 2e300, 3e300, 4e300}, Tn[4] = {1e-300, 2e-300, 3e-300, 4e-300};
-    assert_int_equal(armctl_la_svd(Hg, 2, 2, U, sv, V), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(Hg, 2, 2, U, sv, V, WK), ARMCTL_OK);
     assert_true(fabs(sv[0] / 5.464985704219043e300 - 1) < 1e-14);
-    assert_int_equal(armctl_la_svd(Tn, 2, 2, U, sv, V), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(Tn, 2, 2, U, sv, V, WK), ARMCTL_OK);
     assert_true(fabs(sv[1] / 3.659661906262578e-301 - 1) < 1e-14);
 }
 
 static void test_hilbert(void **state)
 {
+    double WK[WORK_MAX];
     (void)state;
     const int n = 10;
     double H[N * N], L[N * N], LLT[N * N], x[N], b[N], X[N], Hi[N * N];
@@ -391,13 +395,45 @@ static void test_hilbert(void **state)
     check_svd_pinv(H, n, n, TOL, eps * kappa);
     /* singular values: largest 1.7519, smallest 1.0930e-13 */
     double U[N * N], s[N], V[N * N];
-    assert_int_equal(armctl_la_svd(H, n, n, U, s, V), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(H, n, n, U, s, V, WK), ARMCTL_OK);
     assert_true(fabs(s[0] - 1.7519196702651775) < 1e-14);
     assert_true(fabs(s[9] - 1.0931538193796658e-13) < 10 * eps * s[0]);
 }
 
+/* The work queries: documented formula, 0 for bad sizes, and the routines
+ * touch exactly the first *_work doubles (a sentinel just past stays). */
+static void test_work_sizes(void **state)
+{
+    (void)state;
+    assert_int_equal(armctl_la_svd_work(6, 7), 42);
+    assert_int_equal(armctl_la_pinv_work(6, 7), 6 * 6 + 7 * 6 + 6 + 42);
+    assert_int_equal(armctl_la_pinv_work(N, N), WORK_MAX);
+    assert_int_equal(armctl_la_svd_work(0, 3), 0);
+    assert_int_equal(armctl_la_pinv_work(3, N + 1), 0);
+    unsigned long long seed = 11;
+    const int shapes[][2] = {{6, 7}, {7, 6}, {3, 3}, {1, 16}, {16, 16}};
+    for (size_t k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        const int m = shapes[k][0], n = shapes[k][1];
+        double A[N * N], U[N * N], s[N], V[N * N], X[N * N], WK[WORK_MAX + 1];
+        rand_mat(&seed, m, n, A);
+        const size_t ws = armctl_la_svd_work(m, n), wp = armctl_la_pinv_work(m, n);
+        assert_true(wp <= WORK_MAX);
+        WK[ws] = 12345.0;
+        assert_int_equal(armctl_la_svd(A, m, n, U, s, V, WK), ARMCTL_OK);
+        assert_true(WK[ws] == 12345.0);
+        WK[wp] = 12345.0;
+        assert_int_equal(armctl_la_pinv(A, m, n, 1e-15, X, WK), ARMCTL_OK);
+        assert_true(WK[wp] == 12345.0);
+        /* and the answer is the one computed with a roomier buffer */
+        double X2[N * N], WK2[2 * WORK_MAX];
+        assert_int_equal(armctl_la_pinv(A, m, n, 1e-15, X2, WK2), ARMCTL_OK);
+        assert_true(maxdiff(X, X2, m * n) == 0.0);
+    }
+}
+
 static void test_errors(void **state)
 {
+    double WK[WORK_MAX];
     (void)state;
     double A[N * N * 2] = {0}, B[N * N * 2], X[N * N * 2], d[N + 1];
     int piv[N + 1], sign;
@@ -409,9 +445,9 @@ static void test_errors(void **state)
     assert_int_equal(armctl_la_det(A, N + 1, d), ARMCTL_ESIZE);
     assert_int_equal(armctl_la_inv(A, N + 1, B), ARMCTL_ESIZE);
     assert_int_equal(armctl_la_inv_spd(A, N + 1, B), ARMCTL_ESIZE);
-    assert_int_equal(armctl_la_svd(A, N + 1, 2, B, d, X), ARMCTL_ESIZE);
-    assert_int_equal(armctl_la_svd(A, 2, N + 1, B, d, X), ARMCTL_ESIZE);
-    assert_int_equal(armctl_la_pinv(A, 3, N + 1, 1e-15, X), ARMCTL_ESIZE);
+    assert_int_equal(armctl_la_svd(A, N + 1, 2, B, d, X, WK), ARMCTL_ESIZE);
+    assert_int_equal(armctl_la_svd(A, 2, N + 1, B, d, X, WK), ARMCTL_ESIZE);
+    assert_int_equal(armctl_la_pinv(A, 3, N + 1, 1e-15, X, WK), ARMCTL_ESIZE);
     armctl_la_identity(3, A);
     assert_int_equal(armctl_la_chol_solve(A, 3, B, N + 1, X), ARMCTL_ESIZE);
     assert_int_equal(armctl_la_chol_solve(A, 3, B, 0, X), ARMCTL_ESIZE);
@@ -423,10 +459,10 @@ static void test_errors(void **state)
     assert_int_equal(armctl_la_det(A, 3, d), ARMCTL_ENONFINITE);
     assert_int_equal(armctl_la_inv(A, 3, B), ARMCTL_ENONFINITE);
     assert_int_equal(armctl_la_inv_spd(A, 3, B), ARMCTL_ENONFINITE);
-    assert_int_equal(armctl_la_svd(A, 3, 3, B, d, X), ARMCTL_ENONFINITE);
-    assert_int_equal(armctl_la_pinv(A, 3, 3, 1e-15, X), ARMCTL_ENONFINITE);
+    assert_int_equal(armctl_la_svd(A, 3, 3, B, d, X, WK), ARMCTL_ENONFINITE);
+    assert_int_equal(armctl_la_pinv(A, 3, 3, 1e-15, X, WK), ARMCTL_ENONFINITE);
     A[4] = INFINITY;
-    assert_int_equal(armctl_la_svd(A, 3, 3, B, d, X), ARMCTL_ENONFINITE);
+    assert_int_equal(armctl_la_svd(A, 3, 3, B, d, X, WK), ARMCTL_ENONFINITE);
     armctl_la_identity(3, A);
     const double bn[3] = {1, NAN, 0};
     assert_int_equal(armctl_la_chol_solve(A, 3, bn, 1, X), ARMCTL_ENONFINITE);
@@ -442,7 +478,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_products), cmocka_unit_test(test_cholesky),
         cmocka_unit_test(test_ldl),      cmocka_unit_test(test_lu_det_inv),
-        cmocka_unit_test(test_svd_pinv), cmocka_unit_test(test_hilbert),
+        cmocka_unit_test(test_svd_pinv), cmocka_unit_test(test_work_sizes), cmocka_unit_test(test_hilbert),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests_name("la", tests, NULL, NULL);

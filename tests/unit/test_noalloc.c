@@ -23,13 +23,14 @@ static void fill(double *A, int m, int n, double seed)
 
 static void test_la_allocates_nothing(void **state)
 {
-    double A[36], S[36], L[36], X[36], B[6], U[36], s[6], V[49], P[42], G[42], d[6], det;
+    double A[36], S[36], L[36], X[36], B[6], U[36], s[6], V[49], P[42], G[42], d[6], det, W[126];
     int piv[6], sign;
     (void)state;
     fill(A, 6, 6, 0.3);
     fill(G, 6, 7, 1.1);
     armctl_la_mul_nt(A, A, 6, 6, 6, S);              /* S = A A^T, SPD */
     for (int i = 0; i < 6; i++) { S[7 * i] += 1.0; B[i] = i - 2.5; }
+    assert_true(armctl_la_pinv_work(6, 7) <= sizeof W / sizeof W[0]);
     alloc_count_reset();
     armctl_la_mul(A, S, 6, 6, 6, X);
     armctl_la_mul_tn(A, S, 6, 6, 6, X);
@@ -40,8 +41,8 @@ static void test_la_allocates_nothing(void **state)
     assert_int_equal(armctl_la_lu(A, 6, L, piv, &sign), ARMCTL_OK);
     assert_int_equal(armctl_la_det(A, 6, &det), ARMCTL_OK);
     assert_int_equal(armctl_la_inv(A, 6, X), ARMCTL_OK);
-    assert_int_equal(armctl_la_svd(G, 6, 7, U, s, V), ARMCTL_OK);
-    assert_int_equal(armctl_la_pinv(G, 6, 7, 1e-4, P), ARMCTL_OK);
+    assert_int_equal(armctl_la_svd(G, 6, 7, U, s, V, W), ARMCTL_OK);
+    assert_int_equal(armctl_la_pinv(G, 6, 7, 1e-4, P, W), ARMCTL_OK);
     assert_int_equal(alloc_count(), 0);
     assert_int_equal(alloc_count_frees(), 0);
 }

@@ -93,8 +93,9 @@ def svd(A):
     U = np.zeros((m, p))
     s = np.zeros(p)
     V = np.zeros((n, p))
-    f = cfunc("armctl_la_svd", [_P, _I, _I, _P, _P, _P])
-    check_status(f(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "A")
+    work = np.zeros(max(1, cfunc("armctl_la_svd_work", [_I, _I], ctypes.c_size_t)(m, n)))
+    f = cfunc("armctl_la_svd", [_P, _I, _I, _P, _P, _P, _P])
+    check_status(f(ptr(A), m, n, ptr(U), ptr(s), ptr(V), ptr(work)), "A")
     return U, s, V.T.copy()
 
 
@@ -105,8 +106,9 @@ def pinv(A, rcond=1e-15):
     m, n = A.shape
     X = np.zeros((n, m))
     rcond = float(rcond)
-    f = cfunc("armctl_la_pinv", [_P, _I, _I, _D, _P])
-    rc = f(ptr(A), m, n, rcond, ptr(X))
+    work = np.zeros(max(1, cfunc("armctl_la_pinv_work", [_I, _I], ctypes.c_size_t)(m, n)))
+    f = cfunc("armctl_la_pinv", [_P, _I, _I, _D, _P, _P])
+    rc = f(ptr(A), m, n, rcond, ptr(X), ptr(work))
     check_status(rc, "rcond" if rc == _EINVAL else "A")  # EINVAL: rcond < 0 or NaN
     return X
 

@@ -102,20 +102,22 @@ static void f_mj_mul6(inputs *in, int i)
 
 static void f_pinv6(inputs *in, int i)
 {
-    armctl_la_pinv(in->B[i], 6, 6, 1e-15, in->out);
+    double work[6 * 6 * 3 + 6]; /* armctl_la_pinv_work(6, 6) */
+    armctl_la_pinv(in->B[i], 6, 6, 1e-15, in->out, work);
     in->sink += in->out[0];
 }
 
 static void f_pinv6x7(inputs *in, int i)
 {
-    armctl_la_pinv(in->J[i], 6, 7, 1e-15, in->out);
+    double work[36 + 42 + 6 + 42]; /* armctl_la_pinv_work(6, 7) */
+    armctl_la_pinv(in->J[i], 6, 7, 1e-15, in->out, work);
     in->sink += in->out[0];
 }
 
 static void f_svd6x7(inputs *in, int i)
 {
-    double U[36], s[6], V[42];
-    armctl_la_svd(in->J[i], 6, 7, U, s, V);
+    double U[36], s[6], V[42], work[42]; /* armctl_la_svd_work(6, 7) */
+    armctl_la_svd(in->J[i], 6, 7, U, s, V, work);
     in->sink += s[0];
 }
 

@@ -1,9 +1,14 @@
 /* armctl_la: small dense linear algebra for arm control (n <= ARMCTL_NMAX = 16).
  *
  * Row-major doubles with explicit dimensions; the caller owns every buffer.
- * Nothing allocates: routines that need scratch use fixed stack arrays
- * bounded by ARMCTL_NMAX (at most 3 x 16 x 16 doubles = 6 KB, in the SVD),
- * so there is no worksize query. Aliasing is stated per function; where it
+ * Nothing allocates. Small scratch (vectors of ARMCTL_NMAX, at most one
+ * ARMCTL_NMAX x ARMCTL_NMAX factor in det / inv / inv_spd) is on the stack,
+ * and no function's frame exceeds ARMCTL_LA_FRAME_MAX bytes (below). The SVD
+ * and the pseudo-inverse need several matrices at once and take caller work
+ * memory instead, sized by armctl_la_svd_work / armctl_la_pinv_work (in
+ * doubles; acados/CasADi's *_work style). (Before, with stack scratch,
+ * pinv's frame was 4.3 KB on top of svd's 6.3 KB: 10.6 KB for one call.)
+ * Aliasing is stated per function; where it
  * says "must not alias" the output is written while the inputs are read.
  *
  * Products and element-wise helpers are void (sizes are the caller's
@@ -15,7 +20,19 @@
 #ifndef ARMCTL_LA_H
 #define ARMCTL_LA_H
 
+#include <stddef.h>
+
 #include "armctl/status.h"
+
+/* Upper bound, in bytes, on the stack frame of every function in core/src
+ * (gcc -fstack-usage at the build's flags, x86-64 -O2: the largest are
+ * armctl_la_inv, armctl_la_inv_spd and armctl_la_det at 2.1-2.4 KB, one
+ * 16 x 16 factor each; everything else is under 0.7 KB). The build writes
+ * every frame to $(BUILD)/core/stack.txt (and each generated arm's to
+ * $(BUILD)/arms/NAME/NAME.stack.txt) and tests/unit/test_stack.c fails if a
+ * core frame exceeds this. A controller step nests at most one of those
+ * inside its own small frame (its matrices live in its workspace). */
+#define ARMCTL_LA_FRAME_MAX 2560
 
 /* ---- products and helpers (void; any size >= 1) ---- */
 
@@ -97,17 +114,24 @@ int armctl_la_inv(const double A[] /* n x n */, int n, double X[] /* n x n */);
 
 /* ---- SVD and pseudo-inverse (any m, n in 1..ARMCTL_NMAX, m < n allowed) ---- */
 
+/* Doubles of work memory armctl_la_svd needs for an m x n A (m * n); 0 for a size outside 1..ARMCTL_NMAX. */
+size_t armctl_la_svd_work(int m, int n);
 /* Thin SVD A = U diag(s) V^T by one-sided (Hestenes) Jacobi, p = min(m, n):
  * s descending and >= 0, U (m x p) and V (n x p) with orthonormal columns
  * (completed to an orthonormal set where A is rank deficient). Small
  * singular values keep high relative accuracy when A = B D with B well
  * conditioned and D a column scaling (Demmel-Veselic), which is what a
- * relative cut-off needs. U, s, V must not alias A or each other. */
+ * relative cut-off needs. work: armctl_la_svd_work(m, n) doubles, overwritten.
+ * U, s, V, work must not alias A or each other. */
 int armctl_la_svd(const double A[] /* m x n */, int m, int n, double U[] /* m x p */,
-                  double s[] /* p */, double V[] /* n x p */);
+                  double s[] /* p */, double V[] /* n x p */, double work[]);
+/* Doubles of work memory armctl_la_pinv needs (m p + n p + p + m n, p = min(m, n)); 0 for a bad size. */
+size_t armctl_la_pinv_work(int m, int n);
 /* Moore-Penrose pseudo-inverse X (n x m) with numpy.linalg.pinv's cut-off:
  * singular values s_j <= rcond * max(s) are treated as zero (numpy default
- * rcond = 1e-15). ARMCTL_EINVAL if rcond < 0 or NaN. X must not alias A. */
-int armctl_la_pinv(const double A[] /* m x n */, int m, int n, double rcond, double X[] /* n x m */);
+ * rcond = 1e-15). work: armctl_la_pinv_work(m, n) doubles, overwritten.
+ * ARMCTL_EINVAL if rcond < 0 or NaN. X and work must not alias A or each other. */
+int armctl_la_pinv(const double A[] /* m x n */, int m, int n, double rcond, double X[] /* n x m */,
+                   double work[]);
 
 #endif
