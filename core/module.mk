@@ -48,3 +48,6 @@ endef
 $(foreach a,$(ARM_NAMES),$(eval $(call STACK_ARM_RULES,$(a))))
 
 ALL_TARGETS += $(STACK_CORE) $(STACK_ARMS)
+
+# The controllers' private helper header (core/src is not in the object rule's header list).
+$(LIBARMCTL_OBJS): core/src/ctrl_internal.h

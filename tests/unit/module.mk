@@ -8,3 +8,7 @@ TEST_CFLAGS_test_noalloc += $(ALLOC_COUNT_CFLAGS) -I$(ARMS_DIR)/ur5
 # test_stack reads the -fstack-usage reports core/module.mk builds.
 TEST_CFLAGS_test_stack += -DSTACK_CORE='"$(STACK_CORE)"' -DSTACK_ARMS='"$(STACK_ARMS)"'
 $(BUILD)/tests/test_stack: $(STACK_CORE) $(STACK_ARMS)
+
+# test_osc: the controllers over three generated arms.
+TEST_OBJS_test_osc   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_osc += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2

@@ -1,16 +1,21 @@
 /* Nothing a control tick runs allocates: linear algebra, orientation maths and
  * a generated arm's dynamics (UR5: osc_terms, T, J, dJ, M, g, C, Cdq) are run
  * under the malloc-counting interposer (tests/support/alloc_count.h) and must
- * make zero heap calls. (The path planner and the LCM decode/check have their
+ * make zero heap calls, and so do the controllers (OSC with a null-space
+ * stack, in the regular and the singular branch, Joint, Floating, the
+ * null-space controllers alone). (The path planner and the LCM decode/check have their
  * own such tests in test_path.c and test_lcm_types.c.) */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <math.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "alloc_count.h"
+#include "armctl/joint.h"
 #include "armctl/la.h"
+#include "armctl/osc.h"
 #include "armctl/rot.h"
 #include "ur5.h"
 
@@ -85,12 +90,79 @@ static void test_generated_arm_allocates_nothing(void **state)
     assert_true(isfinite(M[0]) && M[0] > 0.0);
 }
 
+static void test_controllers_allocate_nothing(void **state)
+{
+    const armctl_model *m = &ur5_model;
+    static double ws[2048]; /* workspace for every controller below */
+    double q[6] = {0.1, -1.2, 1.4, -0.3, 0.7, 2.0}, dq[6] = {0.5, -0.2, 0.3, 1.0, -0.7, 0.4};
+    double tgt[6] = {0.3, 0.2, 0.4, 0.1, -0.2, 0.3}, tv[6] = {0.1, 0, 0, 0, 0, 0.2}, u[6], w[36];
+    const double off[3] = {0, 0, 0.05};
+    const int mask[6] = {1, 1, 0, 1, 1, 1};
+    armctl_null damp, rest;
+    armctl_osc osc;
+    armctl_osc_config cfg;
+    armctl_joint jc;
+    armctl_joint_config jcfg;
+    armctl_floating fc;
+    armctl_floating_config fcfg;
+    (void)state;
+    assert_true(armctl_osc_worksize(m) <= sizeof ws && armctl_joint_worksize(m) <= sizeof ws &&
+                armctl_floating_worksize(m) <= sizeof ws);
+    alloc_count_reset();
+    assert_int_equal(armctl_null_damping_init(&damp, m, 2.0, 1), ARMCTL_OK);
+    assert_int_equal(armctl_null_resting_init(&rest, m, m->q_rest, mask, 3.0, -1, 1), ARMCTL_OK);
+    for (int variant = 0; variant < 4; variant++) {
+        armctl_osc_config_default(&cfg);
+        for (int i = 0; i < 6; i++)
+            cfg.ctrlr_dof[i] = 1;
+        cfg.kp = 100;
+        cfg.ki = variant & 1 ? 0.1 : 0.0;
+        cfg.use_vmax = variant & 1;
+        cfg.vmax[0] = 0.5;
+        cfg.vmax[1] = 1.0;
+        cfg.use_C = variant >> 1;
+        cfg.orientation_algorithm = variant >> 1;
+        cfg.n_null = 2;
+        cfg.null_controllers[0] = &damp;
+        cfg.null_controllers[1] = &rest;
+        assert_int_equal(armctl_osc_init(&osc, m, &cfg, ws, sizeof ws), ARMCTL_OK);
+        for (int k = 0; k < 50; k++) {
+            q[k % 6] += 1e-3;
+            assert_int_equal(armctl_osc_generate(&osc, q, dq, tgt, k & 1 ? tv : NULL, m->ee_frame,
+                                                 k & 2 ? off : NULL, u), ARMCTL_OK);
+        }
+        assert_int_equal(osc.singular, 0);
+        double qs[6];
+        memcpy(qs, q, sizeof qs);
+        qs[2] = 0.0; /* elbow straight: the pinv branch */
+        assert_int_equal(armctl_osc_generate(&osc, qs, dq, tgt, NULL, m->ee_frame, NULL, u), ARMCTL_OK);
+        assert_int_equal(osc.singular, 1);
+        armctl_osc_reset_integrator(&osc);
+    }
+    armctl_joint_config_default(&jcfg);
+    assert_int_equal(armctl_joint_init(&jc, m, &jcfg, ws, sizeof ws), ARMCTL_OK);
+    assert_int_equal(armctl_joint_generate(&jc, q, dq, tgt, NULL, u), ARMCTL_OK);
+    assert_int_equal(armctl_joint_generate(&jc, q, dq, tgt, tv, u), ARMCTL_OK);
+    for (int v = 0; v < 4; v++) {
+        armctl_floating_config_default(&fcfg);
+        fcfg.dynamic = v & 1;
+        fcfg.task_space = v >> 1;
+        assert_int_equal(armctl_floating_init(&fc, m, &fcfg, ws, sizeof ws), ARMCTL_OK);
+        assert_int_equal(armctl_floating_generate(&fc, q, dq, u), ARMCTL_OK);
+    }
+    assert_int_equal(armctl_null_generate(&damp, q, dq, NULL, u, w), ARMCTL_OK);
+    assert_int_equal(armctl_null_generate(&rest, q, dq, NULL, u, w), ARMCTL_OK);
+    assert_int_equal(alloc_count(), 0);
+    assert_int_equal(alloc_count_frees(), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_la_allocates_nothing),
         cmocka_unit_test(test_rot_allocates_nothing),
         cmocka_unit_test(test_generated_arm_allocates_nothing),
+        cmocka_unit_test(test_controllers_allocate_nothing),
     };
     return cmocka_run_group_tests_name("noalloc", tests, NULL, NULL);
 }
