@@ -32,3 +32,11 @@ TEST_CFLAGS_test_png += -Isim/render
 TEST_OBJS_test_lcm_types   += $(LCMFILL_OBJ) $(ARMCTL_MSG_OBJS) $(ALLOC_COUNT_OBJ) $(LIBARMLCM)
 TEST_CFLAGS_test_lcm_types += $(ARMCTL_MSG_CFLAGS) -Itests/lcm
 TEST_LIBS_test_lcm_types   += $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)
+
+# test_stack reads the -fstack-usage reports core/module.mk builds.
+TEST_CFLAGS_test_stack += -DSTACK_CORE='"$(STACK_CORE)"' -DSTACK_ARMS='"$(STACK_ARMS)"'
+$(BIN)/test_stack: $$(STACK_CORE) $$(STACK_ARMS)
+
+# test_osc: the controllers over three generated arms.
+TEST_OBJS_test_osc   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_osc += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2

@@ -12,7 +12,7 @@ import ctypes
 import numpy as np
 
 from armctl import _ffi
-from armctl._ffi import D, I, IP, P, arr, ptr
+from armctl._ffi import D, I, IP, P, S, arr, ptr
 
 _C = _ffi.Binding({
     "armctl_la_chol": ([P, I, P], I),
@@ -24,9 +24,11 @@ _C = _ffi.Binding({
     "armctl_la_lu_solve": ([P, IP, I, P, I, P], I),
     "armctl_la_det": ([P, I, ctypes.POINTER(D)], I),
     "armctl_la_inv": ([P, I, P], I),
-    # svd and pinv (kept together: their signatures are about to take work memory)
-    "armctl_la_svd": ([P, I, I, P, P, P], I),
-    "armctl_la_pinv": ([P, I, I, D, P], I),
+    # svd and pinv take caller work memory, sized by their *_work queries (doubles)
+    "armctl_la_svd_work": ([I, I], S),
+    "armctl_la_svd": ([P, I, I, P, P, P, P], I),
+    "armctl_la_pinv_work": ([I, I], S),
+    "armctl_la_pinv": ([P, I, I, D, P, P], I),
 })
 check_status = _ffi.check
 
@@ -70,7 +72,8 @@ def svd(A):
     U = np.zeros((m, p))
     s = np.zeros(p)
     V = np.zeros((n, p))
-    check_status(_C.lib.armctl_la_svd(ptr(A), m, n, ptr(U), ptr(s), ptr(V)), "A")
+    work = np.zeros(max(1, _C.lib.armctl_la_svd_work(m, n)))
+    check_status(_C.lib.armctl_la_svd(ptr(A), m, n, ptr(U), ptr(s), ptr(V), ptr(work)), "A")
     return U, s, V.T.copy()
 
 
@@ -81,7 +84,8 @@ def pinv(A, rcond=1e-15):
     m, n = A.shape
     X = np.zeros((n, m))
     rcond = float(rcond)
-    rc = _C.lib.armctl_la_pinv(ptr(A), m, n, rcond, ptr(X))
+    work = np.zeros(max(1, _C.lib.armctl_la_pinv_work(m, n)))
+    rc = _C.lib.armctl_la_pinv(ptr(A), m, n, rcond, ptr(X), ptr(work))
     check_status(rc, "rcond" if rc == _ffi.const("ARMCTL_EINVAL") else "A")  # EINVAL: rcond < 0 or NaN
     return X
 
