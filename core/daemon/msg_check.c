@@ -4,6 +4,7 @@
  * looks only at the fields the message's kind/mode uses. */
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 #include "msg_check.h"
 #include "armctl/la.h"
 #include "armctl/path.h"
@@ -350,14 +351,130 @@ int armctl_msg_check_status(const armlcm_status_t *m, int *reason)
 {
     const double stats[] = { m->period_us, m->period_mean_us, m->compute_median_us,
                              m->compute_max_us, m->jitter_median_us, m->jitter_max_us };
+    const double tracking[] = { m->error_pos, m->error_orient, m->error_joint, m->ee_speed };
     if (!mode_ok(m->mode) || !mode_ok(m->prev_mode) || !controller_ok(m->controller) ||
         m->fault < ARMLCM_STATUS_T_FAULT_NONE || m->fault > ARMLCM_STATUS_T_FAULT_OVERRUN ||
         m->last_reject_reason < ARMLCM_STATUS_T_REASON_NONE ||
         m->last_reject_reason > ARMLCM_STATUS_T_REASON_ORDER ||
         m->last_reject_channel < ARMLCM_STATUS_T_CHANNEL_NONE ||
-        m->last_reject_channel > ARMLCM_STATUS_T_CHANNEL_CONTROL)
+        m->last_reject_channel > ARMLCM_STATUS_T_CHANNEL_OBSTACLES)
         return reject(reason, ARMCTL_MSG_INVALID);
-    if (!armctl_la_all_finite(stats, (int)(sizeof stats / sizeof stats[0])))
+    if (!armctl_la_all_finite(stats, (int)(sizeof stats / sizeof stats[0])) ||
+        !armctl_la_all_finite(tracking, (int)(sizeof tracking / sizeof tracking[0])) ||
+        !armctl_la_all_finite(m->x, 3))
         return reject(reason, ARMCTL_MSG_NONFINITE);
+    for (size_t i = 0; i < sizeof tracking / sizeof tracking[0]; i++)
+        if (tracking[i] < 0)
+            return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+int armctl_msg_check_driver_status(const armlcm_driver_status_t *m, int *reason)
+{
+    const int64_t counters[] = { m->steps, m->commands_applied, m->commands_duplicate,
+                                 m->rejected_size, m->rejected_fingerprint, m->rejected_joint_count,
+                                 m->rejected_nonfinite, m->rejected_range, m->rejected_stale,
+                                 m->rejected_invalid, m->rejected_order, m->aux_applied,
+                                 m->aux_rejected, m->watchdog_trips, m->lockstep_timeouts };
+    int safe = m->mode == ARMLCM_DRIVER_STATUS_T_MODE_SAFE;
+    if (m->clock != ARMLCM_DRIVER_STATUS_T_CLOCK_REALTIME &&
+        m->clock != ARMLCM_DRIVER_STATUS_T_CLOCK_LOCKSTEP)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (m->mode < ARMLCM_DRIVER_STATUS_T_MODE_SAFE || m->mode > ARMLCM_DRIVER_STATUS_T_MODE_POSITION ||
+        m->safe_cause < ARMLCM_DRIVER_STATUS_T_CAUSE_NONE ||
+        m->safe_cause > ARMLCM_DRIVER_STATUS_T_CAUSE_SHUTDOWN ||
+        safe != (m->safe_cause != ARMLCM_DRIVER_STATUS_T_CAUSE_NONE) ||
+        m->hand_mode < ARMLCM_DRIVER_STATUS_T_HAND_NONE ||
+        m->hand_mode > ARMLCM_DRIVER_STATUS_T_HAND_COMMANDED ||
+        (m->n_hand == 0) != (m->hand_mode == ARMLCM_DRIVER_STATUS_T_HAND_NONE) ||
+        m->last_reject_reason < ARMLCM_STATUS_T_REASON_NONE ||
+        m->last_reject_reason > ARMLCM_STATUS_T_REASON_ORDER)
+        return reject(reason, ARMCTL_MSG_INVALID);
+    if (!joint_count_ok(m->n, 0))
+        return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+    if (m->n_hand < 0 || m->n_hand > ARMLCM_HAND_T_NMAX || m->period_us <= 0 || m->watchdog_us <= 0)
+        return reject(reason, ARMCTL_MSG_RANGE);
+    for (size_t i = 0; i < sizeof counters / sizeof counters[0]; i++)
+        if (counters[i] < 0)
+            return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+static int unit_interval_ok(const float *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!(v[i] >= 0.0f && v[i] <= 1.0f))  /* false for NaN too */
+            return 0;
+    return 1;
+}
+
+int armctl_msg_check_sim_command(const armlcm_sim_command_t *m, int nbody, int *reason)
+{
+    switch (m->op) {
+    case ARMLCM_SIM_COMMAND_T_OP_MARKERS:
+        if (m->n_markers < 0 || m->n_markers > ARMLCM_SIM_COMMAND_T_MAX_MARKERS)
+            return reject(reason, ARMCTL_MSG_RANGE);
+        for (int i = 0; i < m->n_markers; i++)
+            if (m->marker_kind[i] != ARMLCM_SIM_COMMAND_T_MARKER_SPHERE &&
+                m->marker_kind[i] != ARMLCM_SIM_COMMAND_T_MARKER_CAPSULE)
+                return reject(reason, ARMCTL_MSG_INVALID);
+        for (int i = 0; i < m->n_markers; i++) {
+            float c[4];
+            memcpy(c, m->marker_rgba[i], sizeof c);
+            if (!armctl_la_all_finite(m->marker_pos[i], 3) || !isfinite(m->marker_radius[i]) ||
+                (m->marker_kind[i] == ARMLCM_SIM_COMMAND_T_MARKER_CAPSULE &&
+                 !armctl_la_all_finite(m->marker_to[i], 3)) ||
+                !isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || !isfinite(c[3]))
+                return reject(reason, ARMCTL_MSG_NONFINITE);
+            if (!(m->marker_radius[i] > 0) || !unit_interval_ok(c, 4))
+                return reject(reason, ARMCTL_MSG_RANGE);
+        }
+        return accept(reason);
+    case ARMLCM_SIM_COMMAND_T_OP_WRENCH:
+        if (m->wrench_body != -1 && (m->wrench_body < 1 || (nbody > 0 && m->wrench_body >= nbody)))
+            return reject(reason, ARMCTL_MSG_RANGE);
+        if (!armctl_la_all_finite(m->wrench, 6))
+            return reject(reason, ARMCTL_MSG_NONFINITE);
+        return accept(reason);
+    case ARMLCM_SIM_COMMAND_T_OP_RESET:
+        return accept(reason);
+    default:
+        return reject(reason, ARMCTL_MSG_INVALID);
+    }
+}
+
+int armctl_msg_check_hand(const armlcm_hand_t *m, int n_hand, const int *limited,
+                          const double *q_min, const double *q_max, int *reason)
+{
+    switch (m->mode) {
+    case ARMLCM_HAND_T_MODE_HOLD_REF:
+    case ARMLCM_HAND_T_MODE_OPEN:
+    case ARMLCM_HAND_T_MODE_CLOSE:
+        return accept(reason);
+    case ARMLCM_HAND_T_MODE_POSITION:
+        break;
+    default:
+        return reject(reason, ARMCTL_MSG_INVALID);
+    }
+    if (m->n < 1 || m->n > ARMLCM_HAND_T_NMAX || (n_hand > 0 && m->n != n_hand))
+        return reject(reason, ARMCTL_MSG_JOINT_COUNT);
+    if (!armctl_la_all_finite(m->q, m->n))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    if (q_min && q_max)
+        for (int i = 0; i < m->n; i++)
+            if ((!limited || limited[i]) && (m->q[i] < q_min[i] || m->q[i] > q_max[i]))
+                return reject(reason, ARMCTL_MSG_RANGE);
+    return accept(reason);
+}
+
+int armctl_msg_check_obstacles(const armlcm_obstacles_t *m, int *reason)
+{
+    if (m->n < 0 || m->n > ARMLCM_OBSTACLES_T_MAX_OBSTACLES)
+        return reject(reason, ARMCTL_MSG_RANGE);
+    if (!armctl_la_all_finite(&m->center[0][0], 3 * m->n) || !armctl_la_all_finite(m->radius, m->n))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
+    for (int i = 0; i < m->n; i++)
+        if (!(m->radius[i] > 0))
+            return reject(reason, ARMCTL_MSG_RANGE);
     return accept(reason);
 }

@@ -24,8 +24,12 @@
 #include "armctl/status.h"
 #include "armlcm_command_t.h"
 #include "armlcm_control_t.h"
+#include "armlcm_driver_status_t.h"
 #include "armlcm_gains_t.h"
+#include "armlcm_hand_t.h"
+#include "armlcm_obstacles_t.h"
 #include "armlcm_path_request_t.h"
+#include "armlcm_sim_command_t.h"
 #include "armlcm_state_t.h"
 #include "armlcm_status_t.h"
 #include "armlcm_target_t.h"
@@ -77,7 +81,23 @@ int armctl_msg_path_profiles(const armlcm_path_request_t *m, armctl_path_pos_pro
 int armctl_msg_check_gains(const armlcm_gains_t *m, int ndof, int *reason);
 /* CONTROL: op one of OP_*; controller one of CONTROLLER_* for OP_SWITCH_CONTROLLER. */
 int armctl_msg_check_control(const armlcm_control_t *m, int *reason);
-/* STATUS (for clients): known mode/controller/fault/reason/channel ids, finite statistics. */
+/* STATUS (for clients): known mode/controller/fault/reason/channel ids, finite
+ * statistics and tracking figures (errors and speed >= 0). */
 int armctl_msg_check_status(const armlcm_status_t *m, int *reason);
+/* DRIVER (for clients and tests): known clock/mode/cause/hand ids, mode SAFE
+ * iff a cause is given, n in 1..16, n_hand in 0..hand_t.NMAX, reason id known,
+ * counters >= 0. */
+int armctl_msg_check_driver_status(const armlcm_driver_status_t *m, int *reason);
+/* SIM: op one of OP_*; MARKERS: n_markers 0..MAX_MARKERS, known kinds, finite
+ * positions (and ends for capsules), radius > 0, colours in [0, 1]; WRENCH:
+ * wrench_body -1 or 1..nbody-1 (nbody 0: any >= 1 accepted), finite wrench. */
+int armctl_msg_check_sim_command(const armlcm_sim_command_t *m, int nbody, int *reason);
+/* HAND: mode one of MODE_*; POSITION: n in 1..NMAX and == n_hand (if n_hand > 0),
+ * q finite and, where q_min/q_max are given (both not NULL, length n; limited[i]
+ * != 0 or limited NULL), within [q_min, q_max]. */
+int armctl_msg_check_hand(const armlcm_hand_t *m, int n_hand, const int *limited,
+                          const double *q_min, const double *q_max, int *reason);
+/* OBSTACLES: n in 0..MAX_OBSTACLES (else RANGE), centres finite, radii finite and > 0. */
+int armctl_msg_check_obstacles(const armlcm_obstacles_t *m, int *reason);
 
 #endif

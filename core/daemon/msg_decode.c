@@ -72,3 +72,23 @@ int armctl_msg_decode_status(const void *buf, size_t len, armlcm_status_t *out, 
 {
     ARMCTL_MSG_DECODE_BODY(status_t)
 }
+
+int armctl_msg_decode_driver_status(const void *buf, size_t len, armlcm_driver_status_t *out, int *reason)
+{
+    ARMCTL_MSG_DECODE_BODY(driver_status_t)
+}
+
+int armctl_msg_decode_sim_command(const void *buf, size_t len, armlcm_sim_command_t *out, int *reason)
+{
+    ARMCTL_MSG_DECODE_BODY(sim_command_t)
+}
+
+int armctl_msg_decode_hand(const void *buf, size_t len, armlcm_hand_t *out, int *reason)
+{
+    ARMCTL_MSG_DECODE_BODY(hand_t)
+}
+
+int armctl_msg_decode_obstacles(const void *buf, size_t len, armlcm_obstacles_t *out, int *reason)
+{
+    ARMCTL_MSG_DECODE_BODY(obstacles_t)
+}

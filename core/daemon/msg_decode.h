@@ -28,5 +28,11 @@ int armctl_msg_decode_path_request(const void *buf, size_t len, armlcm_path_requ
 int armctl_msg_decode_gains(const void *buf, size_t len, armlcm_gains_t *out, int *reason);
 int armctl_msg_decode_control(const void *buf, size_t len, armlcm_control_t *out, int *reason);
 int armctl_msg_decode_status(const void *buf, size_t len, armlcm_status_t *out, int *reason);
+int armctl_msg_decode_driver_status(const void *buf, size_t len, armlcm_driver_status_t *out, int *reason);
+int armctl_msg_decode_sim_command(const void *buf, size_t len, armlcm_sim_command_t *out, int *reason);
+int armctl_msg_decode_hand(const void *buf, size_t len, armlcm_hand_t *out, int *reason);
+int armctl_msg_decode_obstacles(const void *buf, size_t len, armlcm_obstacles_t *out, int *reason);
+/* arm_info_t has strings (only clients decode it, in Python): no checked C
+ * decoder, since lcm-gen's C decoder allocates every string. */
 
 #endif

@@ -6,7 +6,9 @@
  * Values are a deterministic function of (field name, flat element index,
  * seed) that tests/lcm/lcmfill.py computes identically in Python; doubles
  * are multiples of 1/1024 so both sides get bit-identical values. Values are
- * arbitrary (they need not pass msg_check): this is about the wire format. */
+ * arbitrary (they need not pass msg_check): this is about the wire format.
+ * Strings point to static literals (one of LCMFILL_NSTRINGS, by hash); a
+ * nested type is filled as its own message with the same seed. */
 #ifndef LCM_FILL_H
 #define LCM_FILL_H
 
@@ -23,6 +25,15 @@ typedef struct lcmfill_type {
 /* Every armlcm type, in the order of lcmtypes/ (file names sorted). */
 extern const lcmfill_type lcmfill_types[];
 extern const int lcmfill_ntypes;
+
+/* Number of distinct string values (lcmfill.py STRINGS). */
+#define LCMFILL_NSTRINGS 8
+
+/* The entry of lcmfill_types named `name` ("gains_t"), or NULL. */
+const lcmfill_type *lcmfill_find(const char *name);
+/* 1 if the type has a string field (itself or in a nested type): its C decoder
+ * allocates and it has no exact encoded size (only arm_info_t). */
+int lcmfill_has_strings(const lcm_type_info_t *ti);
 
 /* Largest struct_size() of any armlcm type (bytes), for caller buffers. */
 #define LCMFILL_MAX_STRUCT 4096

@@ -7,7 +7,7 @@
  *   1. subscribe PY2C_T for every type and GO; publish READY every 50 ms
  *      until GO arrives;
  *   2. on GO publish C2PY_T = lcmfill(T, seed 1000 + i) for every type i;
- *   3. on each PY2C_T: checked decode (msg_decode-style: exact length),
+ *   3. on each PY2C_T: decode with the exact length (msg_decode's rule),
  *      compare every field with lcmfill(T, seed 2000 + i), re-encode the
  *      decoded struct and publish it on ECHO_T;
  *   4. exit when every type has arrived (or at the timeout), printing one
@@ -71,6 +71,7 @@ static void on_msg(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
         snprintf(ch, sizeof ch, "ECHO_%s", lcmfill_types[c->type].name);
         lcm_publish(p->lcm, ch, out, (unsigned)len);
     }
+    ti->decode_cleanup(got);  /* frees arm_info_t's strings; a no-op for the other types */
 }
 
 static int all_in(const peer *p)

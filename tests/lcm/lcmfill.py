@@ -12,6 +12,9 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 LCMTYPES = REPO / "lcmtypes"
 M32 = 0xFFFFFFFF
 M64 = 0xFFFFFFFFFFFFFFFF
+# String values, chosen by hash (lcm_fill.c fill_strings, same order).
+STRINGS = ("", "ur5", "joint0", "link6:com", "EE", "a much longer name with spaces",
+           "sha256:0f1e2d3c4b5a69788796a5b4c3d2e1f0", "/work/sim/models/jaco2.xml")
 
 
 def _strip_comments(text):
@@ -68,6 +71,8 @@ def value(typ, name, e, seed):
         return (k % 20001 - 10000) / 16.0
     if typ == "double":
         return (k % 2000001 - 1000000) / 1024.0
+    if typ == "string":
+        return STRINGS[(k >> 3) % len(STRINGS)]
     raise ValueError(f"unsupported LCM type {typ}")
 
 
@@ -81,16 +86,29 @@ def _shape(typ, name, dims, seed, start=0):
 
 
 def fill(cls, fields, seed):
-    """A new cls() with every field set from seed."""
+    """A new cls() with every field set from seed; a nested armlcm type (a field
+    whose type is another .lcm struct) is filled as its own message with the same seed."""
     msg = cls()
+    nested = None
     for typ, name, dims in fields:
-        setattr(msg, name, _shape(typ, name, dims, seed))
+        if typ in PRIMITIVES:
+            setattr(msg, name, _shape(typ, name, dims, seed))
+        else:
+            assert not dims, f"{name}: arrays of nested types are not supported"
+            nested = nested or all_types()
+            setattr(msg, name, fill(type(getattr(msg, name)), nested[typ], seed))
     return msg
+
+
+PRIMITIVES = ("int8_t", "byte", "boolean", "int16_t", "int32_t", "int64_t", "float", "double",
+              "string")
 
 
 def _plain(v):
     if isinstance(v, (list, tuple, map)):
         return [_plain(x) for x in v]
+    if hasattr(v, "__slots__"):  # a nested message
+        return {n: _plain(getattr(v, n)) for n in v.__slots__}
     return v
 
 

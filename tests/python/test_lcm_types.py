@@ -31,10 +31,15 @@ def test_parser_matches_generated_fields(name):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_lcm_rules(name):
-    """Fixed-size arrays only, no strings, utime + seq first, and every field
-    documented by a comment right above it."""
+    """Fixed-size arrays only, no strings (except in arm_info_t, which only
+    clients decode), utime + seq first, and every field documented by a comment
+    right above it."""
     fields = SPECS[name]
-    assert all(t != "string" for t, _, _ in fields)
+    if name != "arm_info_t":
+        assert all(t != "string" for t, _, _ in fields)
+        # nor in a nested type
+        assert all(t in lcmfill.PRIMITIVES or "string" not in [f[0] for f in SPECS[t]]
+                   for t, _, _ in fields)
     assert [f[1] for f in fields[:2]] == ["utime", "seq"]
     assert fields[0][0] == "int64_t" and fields[1][0] == "int64_t"
     lines = (lcmfill.LCMTYPES / f"{name}.lcm").read_text().splitlines()
@@ -113,6 +118,35 @@ def test_bad_buffers_rejected(name):
             assert e.value.reason == "fingerprint"
 
 
+def test_string_truncation_rejected():
+    # arm_info_t has strings: a cut anywhere, inside a string too, is 'size'
+    cls = msgs.arm_info_t
+    data = lcmfill.fill(cls, SPECS["arm_info_t"], 4).encode()
+    assert msgs.decode(cls, data).arm_name in lcmfill.STRINGS
+    for cut in range(8, len(data)):
+        with pytest.raises(msgs.DecodeError) as e:
+            msgs.decode(cls, data[:cut])
+        assert e.value.reason == "size", cut
+
+
+def test_arm_info_nested_copies():
+    # clients build complete GAINS / OBSTACLES from INFO's nested copies
+    info = lcmfill.fill(msgs.arm_info_t, SPECS["arm_info_t"], 12)
+    back = msgs.decode(msgs.arm_info_t, info.encode())
+    g = msgs.decode(msgs.gains_t, back.gains.encode())
+    assert lcmfill.differences(SPECS["gains_t"], g, lcmfill.fill(msgs.gains_t, SPECS["gains_t"], 12)) == []
+    assert isinstance(back.gains.rest_q, list) and isinstance(back.obstacles.center[0], list)
+    assert len(back.frame_names) == msgs.arm_info_t.MAX_FRAMES
+    assert len(back.joint_names) == msgs.arm_info_t.NMAX
+
+
+def test_client_seq0_is_realtime_us():
+    import time
+    a = msgs.client_seq0()
+    assert abs(a - time.time() * 1e6) < 5e6
+    assert msgs.client_seq0() >= a
+
+
 def test_fingerprints_distinct():
     fps = {msgs.TYPES[n]._get_packed_fingerprint() for n in NAMES}
     assert len(fps) == len(NAMES)
@@ -134,6 +168,14 @@ def test_shared_constants():
     ops = [c.OP_STOP, c.OP_RESUME, c.OP_CLEAR_FAULT, c.OP_SWITCH_CONTROLLER, c.OP_RESET_INTEGRATOR]
     assert sorted(ops) == [1, 2, 3, 4, 5]
     assert t.FRAME_EE == -1 and t.NMAX == msgs.state_t.NMAX == 16
+    assert msgs.arm_info_t.NMAX == 16 and msgs.hand_t.MODE_HOLD_REF == 0
+    d = msgs.driver_status_t
+    assert d.MODE_SAFE == 0 and d.CAUSE_NONE == 0
+    assert [d.CLOCK_REALTIME, d.CLOCK_LOCKSTEP] == [0, 1]
+    assert s.CHANNEL_OBSTACLES == 6
+    # driver_status_t counts COMMAND rejections with status_t's reasons, one counter each
+    dcounters = [f for f in d.__slots__ if f.startswith("rejected_")]
+    assert dcounters == counters
 
 
 def test_channel_helper():

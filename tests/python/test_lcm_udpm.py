@@ -30,8 +30,9 @@ def test_udpm_roundtrip_every_type_c_and_python():
     assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr}"
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     names = result["types"]
-    assert sorted(names) == ["command_t", "control_t", "gains_t", "path_request_t",
-                             "state_t", "status_t", "target_t"]
+    assert sorted(names) == ["arm_info_t", "command_t", "control_t", "driver_status_t",
+                             "gains_t", "hand_t", "obstacles_t", "path_request_t",
+                             "sim_command_t", "state_t", "status_t", "target_t"]
     assert result["ready"], result
     # C -> Python: Python decoded what C filled
     assert result["c2py"] == {n: "ok" for n in names}, result

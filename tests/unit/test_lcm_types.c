@@ -18,6 +18,7 @@
 #include "lcm_fill.h"
 #include "msg_check.h"
 #include "msg_decode.h"
+#include "armlcm_arm_info_t.h"
 
 #define BUFSZ 8192
 
@@ -30,23 +31,35 @@ typedef int (*decode_fn)(const void *buf, size_t len, void *out, int *reason);
     }
 ADAPT(command, armlcm_command_t)
 ADAPT(control, armlcm_control_t)
+ADAPT(driver_status, armlcm_driver_status_t)
 ADAPT(gains, armlcm_gains_t)
+ADAPT(hand, armlcm_hand_t)
+ADAPT(obstacles, armlcm_obstacles_t)
 ADAPT(path_request, armlcm_path_request_t)
+ADAPT(sim_command, armlcm_sim_command_t)
 ADAPT(state, armlcm_state_t)
 ADAPT(status, armlcm_status_t)
 ADAPT(target, armlcm_target_t)
 
-/* Same order as lcmfill_types[] (file names sorted). */
-static const decode_fn decoders[] = { dec_command, dec_control, dec_gains, dec_path_request,
-                                      dec_state, dec_status, dec_target };
+/* Same order as lcmfill_types[] (file names sorted). arm_info_t (strings, only
+ * clients decode it) has no checked decoder: NULL. */
+static const decode_fn decoders[] = { NULL, dec_command, dec_control, dec_driver_status,
+                                      dec_gains, dec_hand, dec_obstacles, dec_path_request,
+                                      dec_sim_command, dec_state, dec_status, dec_target };
 
 static void test_type_table(void **state)
 {
     (void)state;
-    assert_int_equal(lcmfill_ntypes, 7);
+    assert_int_equal(lcmfill_ntypes, 12);
     assert_int_equal((int)(sizeof decoders / sizeof decoders[0]), lcmfill_ntypes);
-    for (int i = 0; i < lcmfill_ntypes; i++)
+    for (int i = 0; i < lcmfill_ntypes; i++) {
         assert_true(lcmfill_types[i].size <= LCMFILL_MAX_STRUCT);
+        /* a checked decoder for every type without strings, and only for those */
+        assert_int_equal(decoders[i] == NULL, lcmfill_has_strings(lcmfill_types[i].info()));
+    }
+    assert_string_equal(lcmfill_types[0].name, "arm_info_t");
+    assert_non_null(lcmfill_find("gains_t"));
+    assert_null(lcmfill_find("nope_t"));
 }
 
 /* ---- alloc_count sees real allocations --------------------------------- */
@@ -107,6 +120,15 @@ static void test_decode_allocates_nothing(void **state)
 
         alloc_count_reset();
         assert_int_equal(ti->decode(buf, 0, len, out), len);        /* lcm-gen's decoder */
+        if (!decoders[i]) {
+            /* arm_info_t: lcm-gen mallocs its strings (why no process decodes it
+             * on a tick); the counter sees it, and cleanup frees them again */
+            assert_true(alloc_count() > 0);
+            assert_int_equal(lcmfill_compare(ti, out, msg, why, sizeof why), 0);
+            ti->decode_cleanup(out);
+            assert_int_equal(alloc_count_frees(), alloc_count());
+            continue;
+        }
         assert_int_equal(alloc_count(), 0);
         assert_int_equal(decoders[i](buf, (size_t)len, out, &reason), ARMCTL_OK);  /* checked */
         assert_int_equal(reason, ARMCTL_MSG_OK);
@@ -130,6 +152,18 @@ static void test_bad_buffers_rejected(void **state)
         len = ti->encode(buf, 0, BUFSZ, msg);
         assert_true(len > 16 && len < BUFSZ);
 
+        if (!decoders[i]) {
+            /* arm_info_t: no checked decoder. lcm-gen's refuses other types'
+             * fingerprints before allocating anything (truncation, where it
+             * would leak a partly decoded string, is tested in Python,
+             * tests/python/test_lcm_types.py, its only reader) */
+            for (int b = 0; b < 8; b++) {
+                memcpy(bad, buf, (size_t)len);
+                bad[b] ^= 0x40;
+                assert_true(ti->decode(bad, 0, len, out) < 0);
+            }
+            continue;
+        }
         /* truncated: lcm-gen's decoder and the checked one both refuse */
         {
             const int cuts[] = { 0, 1, 7, 8, 9, len / 2, len - 8, len - 1 };
@@ -165,6 +199,7 @@ static void test_bad_buffers_rejected(void **state)
                 continue;
             lcmfill_fill(tj, lcmfill_types[j].size, msg, 3u);
             lj = tj->encode(bad, 0, BUFSZ, msg);
+            assert_true(lj > 8);
             assert_true(ti->decode(bad, 0, lj, out) < 0);
             assert_int_equal(decoders[i](bad, (size_t)lj, out, &reason), ARMCTL_EDECODE);
             assert_int_equal(reason, ARMCTL_MSG_FINGERPRINT);
@@ -211,9 +246,15 @@ static void test_memq_roundtrip_every_type(void **state)
         assert_int_equal(r.count, 1);
         assert_int_equal((int)r.len, len);
         memset(out, 0xa5, sizeof out);
-        assert_int_equal(decoders[i](r.data, r.len, out, &reason), ARMCTL_OK);
+        if (decoders[i]) {
+            assert_int_equal(decoders[i](r.data, r.len, out, &reason), ARMCTL_OK);
+        } else {  /* arm_info_t: lcm-gen's decoder (allocates), then its cleanup */
+            assert_int_equal(ti->decode(r.data, 0, (int)r.len, out), len);
+        }
         if (lcmfill_compare(ti, out, msg, why, sizeof why))
             fail_msg("%s: %s", lcmfill_types[i].name, why);
+        if (!decoders[i])
+            ti->decode_cleanup(out);
         lcm_unsubscribe(lc, sub);
     }
     lcm_destroy(lc);
@@ -248,6 +289,8 @@ static void test_memq_typed_subscribe(void **state)
     typed_rx t;
     armlcm_state_t s;
     armlcm_command_t c;
+    armlcm_state_t_subscription_t *ssub;
+    armlcm_command_t_subscription_t *csub;
     unsigned char buf[BUFSZ];
     int len;
     (void)state;
@@ -255,8 +298,12 @@ static void test_memq_typed_subscribe(void **state)
     memset(&t, 0, sizeof t);
     memset(&s, 0, sizeof s);
     memset(&c, 0, sizeof c);
-    armlcm_state_t_subscribe(lc, "ARM_STATE", on_state, &t);
-    armlcm_command_t_subscribe(lc, "ARM_COMMAND", on_command, &t);
+    /* the typed subscriptions are malloc'ed wrappers that lcm_destroy does not
+     * free: unsubscribe them at the end (LeakSanitizer) */
+    ssub = armlcm_state_t_subscribe(lc, "ARM_STATE", on_state, &t);
+    csub = armlcm_command_t_subscribe(lc, "ARM_COMMAND", on_command, &t);
+    assert_non_null(ssub);
+    assert_non_null(csub);
     s.utime = 123456789;
     s.seq = 42;
     s.n = 6;
@@ -295,6 +342,8 @@ static void test_memq_typed_subscribe(void **state)
     assert_true(t.state.q[5] == 0.1 * 6 - 0.25);
     assert_int_equal(t.command.state_seq, 42);
     assert_true(t.command.tau[5] == 2.0);
+    assert_int_equal(armlcm_state_t_unsubscribe(lc, ssub), 0);
+    assert_int_equal(armlcm_command_t_unsubscribe(lc, csub), 0);
     lcm_destroy(lc);
 }
 
@@ -794,6 +843,209 @@ static void test_check_status(void **state)
     s.prev_mode = 0;
     s.jitter_max_us = NAN;
     CHECK(armctl_msg_check_status(&s, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    s.jitter_max_us = 0;
+    s.last_reject_channel = ARMLCM_STATUS_T_CHANNEL_OBSTACLES;
+    s.error_pos = 1e-3;
+    s.error_orient = 0.01;
+    s.error_joint = 0.2;
+    s.x[0] = -0.4;
+    s.ee_speed = 0.5;
+    CHECK(armctl_msg_check_status(&s, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    s.last_reject_channel = ARMLCM_STATUS_T_CHANNEL_OBSTACLES + 1;
+    CHECK(armctl_msg_check_status(&s, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    s.last_reject_channel = 0;
+    s.x[2] = INFINITY;
+    CHECK(armctl_msg_check_status(&s, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    s.x[2] = 0;
+    s.error_orient = NAN;
+    CHECK(armctl_msg_check_status(&s, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    s.error_orient = 0;
+    s.ee_speed = -1e-9;
+    CHECK(armctl_msg_check_status(&s, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+}
+
+static armlcm_driver_status_t good_driver_status(void)
+{
+    armlcm_driver_status_t d;
+    memset(&d, 0, sizeof d);
+    d.clock = ARMLCM_DRIVER_STATUS_T_CLOCK_LOCKSTEP;
+    d.n = 6;
+    d.period_us = 1000;
+    d.watchdog_us = 50000;
+    d.mode = ARMLCM_DRIVER_STATUS_T_MODE_TORQUE;
+    d.hand_mode = ARMLCM_DRIVER_STATUS_T_HAND_NONE;
+    d.commands_applied = 12;
+    return d;
+}
+
+static void test_check_driver_status(void **state)
+{
+    armlcm_driver_status_t d = good_driver_status();
+    (void)state;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    d.mode = ARMLCM_DRIVER_STATUS_T_MODE_SAFE;   /* safe needs its cause */
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    d.safe_cause = ARMLCM_DRIVER_STATUS_T_CAUSE_WATCHDOG;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    d.safe_cause = ARMLCM_DRIVER_STATUS_T_CAUSE_SHUTDOWN + 1;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    d = good_driver_status();
+    d.safe_cause = ARMLCM_DRIVER_STATUS_T_CAUSE_HOLD;   /* a cause without MODE_SAFE */
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    d = good_driver_status();
+    d.clock = 2;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    d = good_driver_status();
+    d.n_hand = 6;   /* hand joints, but hand_mode NONE */
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    d.hand_mode = ARMLCM_DRIVER_STATUS_T_HAND_HELD;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    d.n_hand = 9;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    d = good_driver_status();
+    d.n = 0;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ESIZE, ARMCTL_MSG_JOINT_COUNT);
+    d = good_driver_status();
+    d.watchdog_trips = -1;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    d = good_driver_status();
+    d.period_us = 0;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    d = good_driver_status();
+    d.last_reject_reason = ARMLCM_STATUS_T_REASON_ORDER + 1;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+}
+
+static armlcm_sim_command_t good_markers(void)
+{
+    armlcm_sim_command_t c;
+    memset(&c, 0, sizeof c);
+    c.op = ARMLCM_SIM_COMMAND_T_OP_MARKERS;
+    c.n_markers = 2;
+    c.marker_kind[1] = ARMLCM_SIM_COMMAND_T_MARKER_CAPSULE;
+    c.marker_radius[0] = 0.02;
+    c.marker_radius[1] = 0.005;
+    c.marker_to[1][2] = 0.3;
+    c.marker_rgba[0][0] = 1.0f;
+    c.marker_rgba[0][3] = 0.5f;
+    return c;
+}
+
+static void test_check_sim_command(void **state)
+{
+    armlcm_sim_command_t c = good_markers();
+    (void)state;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.marker_radius[1] = 0;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    c = good_markers();
+    c.marker_radius[2] = -1;   /* past n_markers: ignored */
+    c.marker_pos[5][0] = NAN;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.marker_to[1][1] = INFINITY;   /* used by a capsule */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    c = good_markers();
+    c.marker_to[0][1] = INFINITY;   /* a sphere has no end: ignored */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.marker_rgba[1][2] = 1.5f;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    c.marker_rgba[1][2] = NAN;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    c = good_markers();
+    c.marker_kind[0] = 2;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    c = good_markers();
+    c.n_markers = ARMLCM_SIM_COMMAND_T_MAX_MARKERS + 1;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    c.n_markers = 0;   /* clears the markers */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.n_markers = -3;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+
+    memset(&c, 0, sizeof c);
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);  /* op 0 */
+    c.op = ARMLCM_SIM_COMMAND_T_OP_WRENCH;
+    c.wrench_body = 7;
+    c.wrench[2] = -20;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.wrench_body = 8;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    CHECK(armctl_msg_check_sim_command(&c, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);  /* nbody unknown */
+    c.wrench_body = 0;   /* the world */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    c.wrench_body = -1;  /* clear */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.wrench[4] = NAN;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    c.op = ARMLCM_SIM_COMMAND_T_OP_RESET;   /* uses no field */
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    c.op = 4;
+    CHECK(armctl_msg_check_sim_command(&c, 8, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+}
+
+static void test_check_hand(void **state)
+{
+    const int limited[3] = { 1, 0, 1 };
+    const double lo[3] = { -0.2, 0, -0.4 }, hi[3] = { 1.1, 0, 0.4 };
+    armlcm_hand_t h;
+    (void)state;
+    memset(&h, 0, sizeof h);
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_OK, ARMCTL_MSG_OK);  /* HOLD_REF */
+    h.mode = ARMLCM_HAND_T_MODE_OPEN;
+    h.n = 99;   /* n unused outside MODE_POSITION */
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    h.mode = ARMLCM_HAND_T_MODE_CLOSE;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    h.mode = ARMLCM_HAND_T_MODE_POSITION;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_ESIZE, ARMCTL_MSG_JOINT_COUNT);
+    h.n = 3;
+    h.q[0] = 1.0;
+    h.q[1] = 5.0;   /* unlimited joint */
+    h.q[2] = -0.3;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    CHECK(armctl_msg_check_hand(&h, 2, limited, lo, hi, reason), ARMCTL_ESIZE, ARMCTL_MSG_JOINT_COUNT);
+    CHECK(armctl_msg_check_hand(&h, 0, NULL, NULL, NULL, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    h.q[2] = 0.45;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    h.q[2] = NAN;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    h.q[2] = 0;
+    h.q[3] = NAN;   /* past n */
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    h.n = ARMLCM_HAND_T_NMAX + 1;
+    CHECK(armctl_msg_check_hand(&h, 0, NULL, NULL, NULL, reason), ARMCTL_ESIZE, ARMCTL_MSG_JOINT_COUNT);
+    h.mode = 4;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+    h.mode = -1;
+    CHECK(armctl_msg_check_hand(&h, 3, limited, lo, hi, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
+}
+
+static void test_check_obstacles(void **state)
+{
+    armlcm_obstacles_t o;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_OK, ARMCTL_MSG_OK);  /* n = 0 clears */
+    o.n = 2;
+    o.center[1][0] = 0.4;
+    o.radius[0] = 0.05;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);  /* radius[1] = 0 */
+    o.radius[1] = 0.1;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    o.radius[2] = NAN;   /* past n */
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    o.center[1][2] = -INFINITY;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    o.center[1][2] = 0;
+    o.radius[0] = NAN;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    o.radius[0] = -0.05;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    o.radius[0] = 0.05;
+    o.n = ARMLCM_OBSTACLES_T_MAX_OBSTACLES + 1;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    o.n = -1;
+    CHECK(armctl_msg_check_obstacles(&o, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
 }
 
 static void test_reason_names(void **state)
@@ -815,6 +1067,9 @@ static void test_reason_names(void **state)
     assert_int_equal(ARMLCM_TARGET_T_NMAX, ARMCTL_NMAX);
     assert_int_equal(ARMLCM_GAINS_T_NMAX, ARMCTL_NMAX);
     assert_int_equal(ARMLCM_COMMAND_T_MODE_HOLD, 0);  /* a zeroed command is the safe one */
+    assert_int_equal(ARMLCM_ARM_INFO_T_NMAX, ARMCTL_NMAX);
+    assert_int_equal(ARMLCM_HAND_T_MODE_HOLD_REF, 0);  /* a zeroed hand_t holds the hand */
+    assert_int_equal(ARMLCM_DRIVER_STATUS_T_MODE_SAFE, 0);
 }
 
 int main(void)
@@ -835,6 +1090,10 @@ int main(void)
         cmocka_unit_test(test_check_gains),
         cmocka_unit_test(test_check_control),
         cmocka_unit_test(test_check_status),
+        cmocka_unit_test(test_check_driver_status),
+        cmocka_unit_test(test_check_sim_command),
+        cmocka_unit_test(test_check_hand),
+        cmocka_unit_test(test_check_obstacles),
         cmocka_unit_test(test_reason_names),
     };
     return cmocka_run_group_tests_name("lcm_types", tests, NULL, NULL);
