@@ -394,6 +394,8 @@ int armctl_msg_check_driver_status(const armlcm_driver_status_t *m, int *reason)
         return reject(reason, ARMCTL_MSG_JOINT_COUNT);
     if (m->n_hand < 0 || m->n_hand > ARMLCM_HAND_T_NMAX || m->period_us <= 0 || m->watchdog_us <= 0)
         return reject(reason, ARMCTL_MSG_RANGE);
+    if (!armctl_la_all_finite(m->hand_q, m->n_hand))
+        return reject(reason, ARMCTL_MSG_NONFINITE);
     for (size_t i = 0; i < sizeof counters / sizeof counters[0]; i++)
         if (counters[i] < 0)
             return reject(reason, ARMCTL_MSG_RANGE);

@@ -85,8 +85,8 @@ int armctl_msg_check_control(const armlcm_control_t *m, int *reason);
  * statistics and tracking figures (errors and speed >= 0). */
 int armctl_msg_check_status(const armlcm_status_t *m, int *reason);
 /* DRIVER (for clients and tests): known clock/mode/cause/hand ids, mode SAFE
- * iff a cause is given, n in 1..16, n_hand in 0..hand_t.NMAX, reason id known,
- * counters >= 0. */
+ * iff a cause is given, n in 1..16, n_hand in 0..hand_t.NMAX, hand_q finite,
+ * reason id known, counters >= 0. */
 int armctl_msg_check_driver_status(const armlcm_driver_status_t *m, int *reason);
 /* SIM: op one of OP_*; MARKERS: n_markers 0..MAX_MARKERS, known kinds, finite
  * positions (and ends for capsules), radius > 0, colours in [0, 1]; WRENCH:

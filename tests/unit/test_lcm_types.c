@@ -900,6 +900,11 @@ static void test_check_driver_status(void **state)
     CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_EINVAL, ARMCTL_MSG_INVALID);
     d.hand_mode = ARMLCM_DRIVER_STATUS_T_HAND_HELD;
     CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    d.hand_q[5] = NAN;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ENONFINITE, ARMCTL_MSG_NONFINITE);
+    d.hand_q[6] = NAN;   /* past n_hand */
+    d.hand_q[5] = 0.5;
+    CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_OK, ARMCTL_MSG_OK);
     d.n_hand = 9;
     CHECK(armctl_msg_check_driver_status(&d, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
     d = good_driver_status();

@@ -1,0 +1,47 @@
+/* armsim_cmd: COMMAND acceptance rules (see armsim_cmd.h). */
+#include <string.h>
+#include "armsim_cmd.h"
+#include "msg_decode.h"
+
+void armsim_cmd_init(armsim_cmd_gate *g, int ndof, int64_t watchdog_us)
+{
+    memset(g, 0, sizeof *g);
+    g->ndof = ndof;
+    g->watchdog_us = watchdog_us;
+    g->newest.seq = -1;
+    g->newest.state_seq = -1;
+}
+
+static int reject(armsim_cmd_gate *g, int reason)
+{
+    g->rejected[reason]++;
+    g->last_reason = reason;
+    return ARMSIM_CMD_REJECTED;
+}
+
+int armsim_cmd_offer(armsim_cmd_gate *g, const void *buf, size_t len, int64_t now_us,
+                     int64_t awaited_state_seq)
+{
+    armlcm_command_t c;
+    int reason = 0;
+    if (armctl_msg_decode_command(buf, len, &c, &reason) != ARMCTL_OK)
+        return reject(g, reason);
+    if (armctl_msg_check_command(&c, g->ndof, &reason) != ARMCTL_OK)
+        return reject(g, reason);
+    if (g->have && c.seq <= g->newest.seq) {
+        if (c.seq == g->newest.seq && c.state_seq == g->newest.state_seq) {
+            g->duplicates++;
+            return ARMSIM_CMD_DUPLICATE;
+        }
+        /* a lower seq is a restarted daemon only after a watchdog's silence */
+        if (now_us - g->newest_wall_us < g->watchdog_us)
+            return reject(g, ARMCTL_MSG_ORDER);
+    }
+    if (awaited_state_seq >= 0 && c.state_seq != awaited_state_seq)
+        return reject(g, ARMCTL_MSG_STALE);
+    g->newest = c;
+    g->newest_wall_us = now_us;
+    g->have = 1;
+    g->applied++;
+    return ARMSIM_CMD_ACCEPTED;
+}
