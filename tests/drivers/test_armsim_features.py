@@ -1,0 +1,90 @@
+"""armsim's own features (tests/drivers/armsim_features.py, inside the
+private network namespace): the held and commanded hand, SIM reset / wrench
+/ markers, --snapshot and --record, a URDF model, and the CLI's errors."""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
+ARMSIM = BUILD / "bin" / "armsim"
+
+
+def scenario(name, tmp_path):
+    assert ARMSIM.exists(), f"{ARMSIM} not built; run make"
+    env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
+    env.pop("LCM_DEFAULT_URL", None)
+    proc = subprocess.run(
+        [str(REPO / "tests" / "netns-run"), sys.executable, str(REPO / "tests" / "drivers" / "armsim_features.py"),
+         name, str(ARMSIM), str(tmp_path)],
+        capture_output=True, text=True, timeout=120, env=env, cwd=str(REPO))
+    assert proc.returncode == 0 and proc.stdout.strip(), (proc.stdout, proc.stderr)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_hand_held_and_commanded(tmp_path):
+    r = scenario("hand", tmp_path)
+    assert r["n"] == 6 and r["n_hand"] == r["expected_n_hand"] == 6, r
+    # the arm swings (safe action: zero torque + damping) while the fingers stay put
+    assert r["arm_moved"] > 0.02, r
+    assert r["held_err"] < 1e-3 and r["held_mode"] == 1, r          # HAND_HELD
+    assert r["open_applied"] == 1 and r["open_mode"] == 2, r       # HAND_COMMANDED
+    assert r["open_err"] < 1e-2 and r["position_err"] < 1e-2, r
+    assert r["rejected"] == 4, r      # out of range, wrong n, old seq, bad mode
+    assert r["back_err"] < 1e-3 and r["back_mode"] == 1, r
+    assert r["rc"] == 0
+
+
+def test_sim_reset_wrench_markers_record(tmp_path):
+    r = scenario("sim", tmp_path)
+    assert r["start_is_rest"] and r["reset_new_seq"] and r["reset_same_utime"] and r["reset_rest"], r
+    assert r["wrench_effect"] > 1e-3, r          # the wrench changed the motion ...
+    assert r["rerun_identical"], r               # ... and reset cleared it (bit-identical rerun)
+    assert r["sim_applied"] == 1 and r["sim_rejected"] == 2, r
+    assert r["plain_rc"] == 0 and r["marked_rc"] == 0, r
+    assert r["red_plain"] == 0 and r["red_marked"] > 200, r      # the red marker is drawn
+    # 100 fps of simulated time over steps * 1 ms, the first frame at t = 0
+    assert r["frames"] == r["steps"] // 10 + 1, r
+    assert r["frame_size"] == [640, 480], r
+
+
+def test_model_file_default_prefix(tmp_path):
+    r = scenario("model_file", tmp_path)
+    assert r == {"started": True, "n": 6, "driver_n": 6, "steps_ok": True, "rc": 0}, r
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "--arm is required"),
+    (["--arm", "nosucharm"], "no shipped arm 'nosucharm'"),
+    (["--arm", "/nonexistent/x.xml"], "no such model file"),
+    (["--arm", "ur5", "--clock", "fast"], "--clock must be realtime or lockstep"),
+    (["--arm", "ur5", "--dt", "abc"], "is not a finite number"),
+    (["--arm", "ur5", "--dt", "0"], "--dt must be in"),
+    (["--arm", "ur5", "--watchdog-ms", "nan"], "is not a finite number"),
+    (["--arm", "ur5", "--fps", "-1"], "--fps must be in"),
+    (["--arm", "ur5", "--bogus", "1"], "unknown option '--bogus'"),
+    (["--arm"], "--arm needs a value"),
+])
+def test_cli_errors(args, message):
+    # refused before LCM is created: no network namespace needed
+    p = subprocess.run([str(ARMSIM)] + args, capture_output=True, text=True, timeout=10)
+    assert p.returncode == 2 and message in p.stderr, p.stderr
+
+
+def test_help_documents_every_option():
+    p = subprocess.run([str(ARMSIM), "--help"], capture_output=True, text=True, timeout=10)
+    assert p.returncode == 0
+    for opt in ("--arm", "--prefix", "--clock", "--dt", "--lcm-url", "--watchdog-ms", "--snapshot",
+                "--record", "--fps", "--damping", "--duration"):
+        assert opt in p.stdout, opt
+
+
+def test_bad_model_file_is_an_error(tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco><worldbody><body><joint/></body></worldbody></mujoco>")
+    p = subprocess.run([str(ARMSIM), "--arm", str(bad)], capture_output=True, text=True, timeout=10)
+    assert p.returncode == 2 and "armsim:" in p.stderr, p.stderr
