@@ -88,3 +88,19 @@ def test_bad_model_file_is_an_error(tmp_path):
     bad.write_text("<mujoco><worldbody><body><joint/></body></worldbody></mujoco>")
     p = subprocess.run([str(ARMSIM), "--arm", str(bad)], capture_output=True, text=True, timeout=10)
     assert p.returncode == 2 and "armsim:" in p.stderr, p.stderr
+
+
+def test_realtime_record_never_blocks_the_tick(tmp_path):
+    # realtime: frames come from a render thread; a frame it cannot take in
+    # time is dropped and counted, and the run keeps its simulated length
+    rec = tmp_path / "rec"
+    env = dict(os.environ)
+    env.pop("LCM_DEFAULT_URL", None)
+    p = subprocess.run([str(REPO / "tests" / "netns-run"), str(ARMSIM), "--arm", "ur5", "--duration", "0.5",
+                        "--record", str(rec), "--fps", "20"], capture_output=True, text=True, timeout=30, env=env)
+    assert p.returncode == 0, p.stderr
+    frames = len(list(rec.glob("frame_*.png")))
+    line = [ln for ln in p.stderr.splitlines() if "recorded" in ln][0]
+    dropped = int(line.split("(")[1].split()[0])
+    assert frames >= 3 and frames + dropped == 11, line    # t = 0, 0.05, ..., 0.5
+    assert "exit after 500 steps" in p.stderr, p.stderr
