@@ -20,6 +20,9 @@ ARMSIM = BUILD / "bin" / "armsim"
 DRIVERS = {
     "armsim-ur5": ([str(ARMSIM), "--arm", "ur5", "--prefix", "{prefix}", "--clock", "{clock}",
                     "--quiet"], ["--tau-echo"]),
+    # an arm with joints off its chain (the hand, held by armsim's PD)
+    "armsim-jaco2": ([str(ARMSIM), "--arm", "jaco2", "--prefix", "{prefix}", "--clock", "{clock}",
+                      "--quiet"], ["--tau-echo"]),
 }
 
 # every check the script makes, per clock (a check that silently stopped
