@@ -18,3 +18,13 @@ $(MJ_REF): tests/drivers/mj_ref.c tests/drivers/fake_script.h
 
 ALL_TARGETS += $(FAKE_CTRL) $(MJ_REF)
 PYTEST_DEPS += $(FAKE_CTRL) $(MJ_REF)
+
+# test_armsim_cmd: cmocka test of drivers/mujoco/armsim_cmd.c (run by make test with the unit tests)
+ARMSIM_CMD_TEST := $(BUILD)/tests/test_armsim_cmd
+$(ARMSIM_CMD_TEST): tests/drivers/test_armsim_cmd.c $$(ARMSIM_OBJS) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) \
+                    $$(ALLOC_COUNT_OBJ) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LCMTYPES_CFLAGS) $(ALLOC_COUNT_CFLAGS) -Icore/daemon -Idrivers/mujoco -o $@ $< \
+	    $(BUILD)/drivers/mujoco/armsim_cmd.o $(ALLOC_COUNT_OBJ) $(ARMCTL_MSG_OBJS) $(LIBARMLCM) \
+	    $(BUILD)/libarmctl.a $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS) $(CMOCKA_LIBS) -lm
+UNIT_TESTS += $(ARMSIM_CMD_TEST)
