@@ -12,6 +12,7 @@ tests/netns-run; test_armsim_features.py runs them and asserts):
              bad SIM rejected
   model_file a URDF model through codegen's converter, default prefix from
              the file name
+  gravity    ur5, jaco2: answered with the generated g(q), the arm stays put
 
 Every scenario steps armsim in lockstep with HOLD answers (its safe action),
 so the runs are deterministic. Prints one JSON line with what it measured.
@@ -236,6 +237,25 @@ def scenario_sim(armsim, out):
     return r
 
 
+def scenario_gravity(armsim, out):
+    """Plant and model agree: armsim answered with the generated dynamics'
+    g(q) (armctl.arms, from the same model file) holds the arm still; for the
+    Jaco2 only because armsim holds its fingers rigid, as codegen assumes."""
+    from armctl import arms
+    r = {}
+    for name in ("ur5", "jaco2"):
+        arm = arms.load(name)
+        s = Session(armsim, name, "GRAV" + name.upper())
+        q0 = list(s.w.state().q[:s.n])
+        for _ in range(1000):
+            st = s.w.state()
+            s.w.send(s.w.command(s.n, list(arm.g(st.q[:s.n])), state=st))
+            assert s.w.pump(2.0, lambda: s.w.state().seq == st.seq + 1), "no step"
+        r[name] = {"drift": maxdiff(q0, s.w.state().q[:s.n]), "t": s.w.state().utime / 1e6,
+                   "rc": s.stop()}
+    return r
+
+
 def main():
     scenario, armsim, out = sys.argv[1], sys.argv[2], sys.argv[3]
     if scenario == "model_file":
@@ -254,7 +274,7 @@ def main():
             r["steps_ok"] = s.step(5).seq == 5
         r["rc"] = s.stop()
     else:
-        r = {"hand": scenario_hand, "sim": scenario_sim}[scenario](armsim, out)
+        r = {"hand": scenario_hand, "sim": scenario_sim, "gravity": scenario_gravity}[scenario](armsim, out)
     print(json.dumps(r))
     return 0
 

@@ -104,3 +104,13 @@ def test_realtime_record_never_blocks_the_tick(tmp_path):
     dropped = int(line.split("(")[1].split()[0])
     assert frames >= 3 and frames + dropped == 11, line    # t = 0, 0.05, ..., 0.5
     assert "exit after 500 steps" in p.stderr, p.stderr
+
+
+def test_generated_gravity_holds_the_simulated_arm(tmp_path):
+    # plant and model from the same file agree; the Jaco2 only because its
+    # fingers are held rigid (free distal fingers drift by hundredths of a rad)
+    r = scenario("gravity", tmp_path)
+    assert r["ur5"]["t"] == r["jaco2"]["t"] == 1.0, r
+    assert r["ur5"]["drift"] < 1e-9, r
+    assert r["jaco2"]["drift"] < 1e-5, r
+    assert r["ur5"]["rc"] == r["jaco2"]["rc"] == 0, r
