@@ -30,7 +30,7 @@ typedef struct armsim_cmd_gate {
     int64_t watchdog_us;              /* wall time that ends a daemon session */
     int have;                         /* a COMMAND has been applied */
     armlcm_command_t newest;          /* the newest applied */
-    int64_t newest_wall_us;           /* when it was accepted (or last duplicated) */
+    int64_t newest_wall_us;           /* wall time it was accepted (duplicates do not refresh it) */
     int64_t applied, duplicates;
     int64_t rejected[ARMCTL_MSG_NREASONS];  /* per reason; [0] unused */
     int last_reason;
