@@ -221,21 +221,26 @@ typedef struct frame_maker {
     const char *arm;
 } frame_maker;
 
+static void frame_maker_close(frame_maker *f);
+
+/* Copy the model (the tick thread keeps changing its damping and springs)
+ * and open a renderer; on failure everything is released again. */
 static int frame_maker_open(frame_maker *f, const mjModel *m, const char *arm)
 {
     memset(f, 0, sizeof *f);
     f->arm = arm;
     f->m = mj_copyModel(NULL, m);
     f->d = f->m ? mj_makeData(f->m) : NULL;
-    if (!f->d)
-        return -1;
-    if (armsim_render_open(&f->r, f->m, 0, 0, NULL, 0) != 0)
-        return -1;
+    if (!f->d || armsim_render_open(&f->r, f->m, 0, 0, NULL, 0) != 0)
+        goto fail;
+    f->open = 1;
     f->rgb = malloc((size_t)f->r.width * (size_t)f->r.height * 3);
     if (!f->rgb)
-        return -1;
-    f->open = 1;
+        goto fail;
     return 0;
+fail:
+    frame_maker_close(f);
+    return -1;
 }
 
 static void frame_maker_close(frame_maker *f)
