@@ -35,17 +35,16 @@ import tempfile
 
 import numpy as np
 
-from . import _lib
+from . import _ffi, _lib
 
 REPO = _lib.REPO
 MODELS = REPO / "sim" / "models"
-KINDS = ("body", "com", "joint", "site")
 
 _dp = ctypes.POINTER(ctypes.c_double)
 # The functions' double * arguments are declared void * (same ABI) and get the
 # array's address as an int: a.ctypes.data is 1 us cheaper per argument than
 # a.ctypes.data_as(POINTER(c_double)), which was a third of a call's cost.
-_vp = ctypes.c_void_p
+_vp = _ffi.V
 _TF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp)
 _JF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp, _vp)
 _DJF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp)
@@ -55,16 +54,58 @@ _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp,
 
 
 class _Model(ctypes.Structure):
-    """Mirror of armctl_model (core/include/armctl/model.h); keep in step."""
-    _fields_ = [("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
-                ("ndof", ctypes.c_int), ("nframes", ctypes.c_int), ("ee_frame", ctypes.c_int),
-                ("frame_names", ctypes.POINTER(ctypes.c_char_p)), ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
-                ("joint_names", ctypes.POINTER(ctypes.c_char_p)), ("joint_types", ctypes.POINTER(ctypes.c_int)),
-                ("joint_limited", ctypes.POINTER(ctypes.c_int)),
-                ("q_min", _dp), ("q_max", _dp), ("tau_max", _dp), ("q_rest", _dp),
-                ("armature", _dp), ("damping", _dp), ("gravity", ctypes.c_double * 3),
-                ("T", _TF), ("J", _JF), ("dJ", _DJF), ("M", _MF), ("g", _MF), ("C", _CF), ("Cdq", _CF),
-                ("osc_terms", _OF)]
+    """Mirror of armctl_model (core/include/armctl/model.h), one row per field in
+    the header's order; its size is checked against the C's sizeof(armctl_model)
+    before the first arm is read (_check_mirrors)."""
+    _fields_ = [
+        # ---- armctl_model fields, in model.h order --------------------------
+        ("name", ctypes.c_char_p),
+        ("source", ctypes.c_char_p),
+        ("source_hash", ctypes.c_char_p),
+        ("ndof", ctypes.c_int),
+        ("nframes", ctypes.c_int),
+        ("ee_frame", ctypes.c_int),
+        ("frame_names", ctypes.POINTER(ctypes.c_char_p)),
+        ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
+        ("joint_names", ctypes.POINTER(ctypes.c_char_p)),
+        ("joint_types", ctypes.POINTER(ctypes.c_int)),
+        ("joint_limited", ctypes.POINTER(ctypes.c_int)),
+        ("q_min", _dp),
+        ("q_max", _dp),
+        ("tau_max", _dp),
+        ("q_rest", _dp),
+        ("armature", _dp),
+        ("damping", _dp),
+        ("gravity", ctypes.c_double * 3),
+        ("T", _TF),
+        ("J", _JF),
+        ("dJ", _DJF),
+        ("M", _MF),
+        ("g", _MF),
+        ("C", _CF),
+        ("Cdq", _CF),
+        ("osc_terms", _OF),
+        # ---- end of armctl_model --------------------------------------------
+    ]
+
+
+# Mirrors of model.h's enums: the name of each value, in value order.
+KINDS = ("body", "com", "joint", "site")   # ARMCTL_FRAME_BODY ... ARMCTL_FRAME_SITE
+JOINT_TYPES = ("hinge", "slide")           # ARMCTL_JOINT_HINGE, ARMCTL_JOINT_SLIDE
+_checked = []
+
+
+def _check_mirrors():
+    """_Model's size and the two enum mirrors against the C, once, before any
+    descriptor is read. An arm can be used from the cache with no core build
+    ($ARMCTL_BUILD without libarmctl.so); then there is no C to compare with
+    here, and the tests' check (tests/python/test_ffi.py) is what holds."""
+    if _checked or not _lib.built():
+        return
+    _ffi.check_struct("armctl_model", _Model)
+    _ffi.check_enum("ARMCTL_FRAME_", KINDS)
+    _ffi.check_enum("ARMCTL_JOINT_", JOINT_TYPES)
+    _checked.append(True)
 
 
 def _codegen():
@@ -82,6 +123,7 @@ def cache_root():
 
 
 def _read_hash(so, name):
+    _check_mirrors()
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
@@ -167,6 +209,7 @@ class Arm:
     an unknown frame name raises KeyError listing the frames."""
 
     def __init__(self, lib, name, source, ee="EE"):
+        _check_mirrors()
         self._lib = lib
         self._d = _Model.in_dll(lib, name + "_model")
         d = self._d
@@ -179,7 +222,7 @@ class Arm:
         self._fid = {f: i for i, f in enumerate(self.frames)}
         self.ee_frame = self.frames[d.ee_frame]
         self.joint_names = [d.joint_names[i].decode() for i in range(n)]
-        self.joint_types = ["hinge" if d.joint_types[i] == 0 else "slide" for i in range(n)]
+        self.joint_types = [JOINT_TYPES[d.joint_types[i]] for i in range(n)]
         self.joint_limited = np.array([bool(d.joint_limited[i]) for i in range(n)])
         self.q_min = np.array([d.q_min[i] for i in range(n)])
         self.q_max = np.array([d.q_max[i] for i in range(n)])
