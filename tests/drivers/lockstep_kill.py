@@ -48,7 +48,14 @@ def main():
         pump(0.1)
         c1.send_signal(signal.SIGKILL)
         c1.wait()
-        pump(0.05)                       # an answer already in flight may still land
+        # an answer already in flight may still land (at most one: the
+        # controller answers one state at a time); wait until nothing moves
+        last = states[-1][1].seq
+        for _ in range(20):
+            pump(0.1)
+            if states[-1][1].seq == last:
+                break
+            last = states[-1][1].seq
         out["killed_at"] = states[-1][1].seq
         t0 = time.monotonic()
         timeouts0 = drivers[-1].lockstep_timeouts if drivers else 0
