@@ -114,3 +114,23 @@ def test_generated_gravity_holds_the_simulated_arm(tmp_path):
     assert r["ur5"]["drift"] < 1e-9, r
     assert r["jaco2"]["drift"] < 1e-5, r
     assert r["ur5"]["rc"] == r["jaco2"]["rc"] == 0, r
+
+
+def test_record_makes_an_mp4_when_ffmpeg_is_on_path(tmp_path):
+    # this machine has no ffmpeg: a stand-in on PATH records how armsim calls it
+    fake = tmp_path / "fakebin"
+    fake.mkdir()
+    (fake / "ffmpeg").write_text('#!/bin/sh\necho "$@" > "$FFMPEG_ARGS"\n'
+                                 'for a in "$@"; do last="$a"; done\necho mp4 > "$last"\n')
+    (fake / "ffmpeg").chmod(0o755)
+    rec = tmp_path / "rec"
+    env = dict(os.environ, PATH=f"{fake}:{os.environ['PATH']}", FFMPEG_ARGS=str(tmp_path / "args"))
+    env.pop("LCM_DEFAULT_URL", None)
+    p = subprocess.run([str(REPO / "tests" / "netns-run"), str(ARMSIM), "--arm", "ur5", "--duration", "0.2",
+                        "--record", str(rec), "--fps", "10"], capture_output=True, text=True, timeout=30, env=env)
+    assert p.returncode == 0, p.stderr
+    assert (rec / "armsim.mp4").read_text() == "mp4\n"
+    args = (tmp_path / "args").read_text().split()
+    assert args[args.index("-framerate") + 1] == "10"
+    assert args[args.index("-i") + 1] == f"{rec}/frame_%06d.png"
+    assert len(list(rec.glob("frame_*.png"))) >= 1

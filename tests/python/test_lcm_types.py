@@ -178,6 +178,14 @@ def test_shared_constants():
     assert dcounters == counters
 
 
+def test_channel_table_matches_readme():
+    # every type has its channel, as lcmtypes/README.md tables them
+    rows = re.findall(r"^\| `(\w+)` \| `<PREFIX>_(\w+)` \|", (lcmfill.LCMTYPES / "README.md").read_text(), re.M)
+    assert sorted(t for t, _ in rows) == NAMES
+    assert {k: msgs.CHANNEL_TYPES[k].__name__ for _, k in rows} == {k: t for t, k in rows}
+    assert len(msgs.CHANNEL_TYPES) == len(NAMES)
+
+
 def test_channel_helper():
     assert msgs.channel("ur5", "state") == "UR5_STATE"
     assert msgs.channel("JACO2", "Command") == "JACO2_COMMAND"

@@ -62,6 +62,12 @@ obstacles_t = armlcm.obstacles_t
 arm_info_t = armlcm.arm_info_t
 TYPES = {name: getattr(armlcm, name) for name in TYPE_NAMES}
 
+# The type carried on each channel <PREFIX>_<KIND> (lcmtypes/README.md's table).
+CHANNEL_TYPES = {"STATE": state_t, "COMMAND": command_t, "TARGET": target_t,
+                 "PATH": path_request_t, "GAINS": gains_t, "CONTROL": control_t,
+                 "STATUS": status_t, "OBSTACLES": obstacles_t, "INFO": arm_info_t,
+                 "DRIVER": driver_status_t, "HAND": hand_t, "SIM": sim_command_t}
+
 # Euler axis code ids used in target_t / path_request_t (table in target_t.lcm):
 # the order of Gohlke's _AXES2TUPLE, id = 12*frame + 4*firstaxis + 2*parity + repetition,
 # which is also the C core's id order (armctl_rot_axes_name), so one table serves both.
@@ -145,5 +151,5 @@ def channel(prefix, kind):
     return f"{prefix.upper()}_{kind.upper()}"
 
 
-__all__ = ["armlcm", "TYPES", "TYPE_NAMES", "EULER_AXES", "axes_id", "DecodeError",
+__all__ = ["armlcm", "TYPES", "TYPE_NAMES", "CHANNEL_TYPES", "EULER_AXES", "axes_id", "DecodeError",
            "decode", "normalize", "channel", "client_seq0", "lcmgen_py_dir"] + list(TYPE_NAMES)
