@@ -105,7 +105,7 @@ static void test_alloc_count_sees_generated_publish(void **state)
     lcm_destroy(lc);
 }
 
-/* ---- decoding allocates nothing --------------------------------------- */
+/* ---- encoding and decoding allocate nothing ----------------------------- */
 static void test_decode_allocates_nothing(void **state)
 {
     unsigned char msg[LCMFILL_MAX_STRUCT], out[LCMFILL_MAX_STRUCT], buf[BUFSZ];
@@ -115,8 +115,10 @@ static void test_decode_allocates_nothing(void **state)
         const lcm_type_info_t *ti = lcmfill_types[i].info();
         int len, reason = -1;
         lcmfill_fill(ti, lcmfill_types[i].size, msg, 7u + (unsigned)i);
-        len = ti->encode(buf, 0, BUFSZ, msg);
+        alloc_count_reset();
+        len = ti->encode(buf, 0, BUFSZ, msg);   /* encoding (publishers: arm_info_t too) */
         assert_true(len > 8);
+        assert_int_equal(alloc_count(), 0);
 
         alloc_count_reset();
         assert_int_equal(ti->decode(buf, 0, len, out), len);        /* lcm-gen's decoder */
