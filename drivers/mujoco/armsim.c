@@ -108,7 +108,10 @@ static void usage(FILE *f)
         "\n"
         "The arm is the joint chain from the world to the site EE; other joints (the Jaco2's\n"
         "fingers) are held at their reference pose by a stiff PD unless P_HAND commands them.\n"
-        "SIGINT/SIGTERM: safe action, a final STATE and DRIVER, then exit 0.\n");
+        "SIGINT/SIGTERM: safe action, a final STATE and DRIVER, then exit 0.\n"
+        "Environment: LCM_DEFAULT_URL (see --lcm-url); ARMCTL_PYTHON, the Python that runs\n"
+        "codegen's converter for URDF / DH files (default: the project's .venv).\n"
+        "Exit status: 0 ok, 1 a render or write failure, 2 a usage, model or LCM error.\n");
 }
 
 static int parse_double(const char *s, double *v)
