@@ -468,6 +468,7 @@ int armctl_la_inv(const double A[], int n, double X[])
 static int jacobi_svd_tall(double W[], int m, int n, double U[], double s[], double V[])
 {
     armctl_la_identity(n, V);
+    const double tol = m * DBL_EPSILON;
     int converged = 0;
     for (int sweep = 0; sweep < SVD_MAX_SWEEPS && !converged; sweep++) {
         converged = 1;
@@ -480,8 +481,12 @@ static int jacobi_svd_tall(double W[], int m, int n, double U[], double s[], dou
                     b += wq * wq;
                     g += wp * wq;
                 }
-                /* columns already orthogonal to working precision (or one is zero) */
-                if (!(fabs(g) > DBL_EPSILON * sqrt(a) * sqrt(b)))
+                /* columns already orthogonal to working precision (or one is
+                 * zero). The dot product g itself carries rounding of about
+                 * m eps |w_p| |w_q|, so a tighter test can cycle forever on
+                 * rotations that only move rounding noise (seen: a 6 x 6
+                 * UR5 Jacobian that never converged with plain eps). */
+                if (!(fabs(g) > tol * sqrt(a) * sqrt(b)))
                     continue;
                 converged = 0;
                 /* rotation zeroing the (p,q) entry of the 2x2 Gram matrix */

@@ -12,3 +12,8 @@ $(BUILD)/tests/test_stack: $(STACK_CORE) $(STACK_ARMS)
 # test_osc: the controllers over three generated arms.
 TEST_OBJS_test_osc   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_osc += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
+
+# test_closedloop: the C controllers driving MuJoCo 2.2 on the same model files.
+TEST_OBJS_test_closedloop   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_closedloop += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
+TEST_LIBS_test_closedloop   += $(MUJOCO_LIBS)

@@ -363,6 +363,34 @@ static void test_svd_pinv(void **state)
     assert_true(fabs(sv[1] / 3.659661906262578e-301 - 1) < 1e-14);
 }
 
+/* Regression: a well-conditioned 6 x 6 UR5 Jacobian on which the Jacobi
+ * sweeps cycled at rounding level (ARMCTL_ENOCONV) while the convergence
+ * test was plain eps; singular values from numpy.linalg.svd (LAPACK). */
+static void test_svd_ur5_jacobian(void **state)
+{
+    (void)state;
+    const double A[36] = {
+        -0.19372639143857937, 0.027072610229349557, 0.34527038820112627,
+        0.088723255076478935, -0.020805831981969468, -6.0715321659188248e-18,
+        -0.3615749457181634, -0.020551349666134932, -0.26210152686315158,
+        -0.067351563929275701, -0.070857506456253494, 0,
+        0, -0.40512887162305999, -0.26011616187003961,
+        -0.036249945296885348, -0.036326589907945475, -6.9388939039072284e-18,
+        0, -0.60463868774286256, -0.60463868774286256,
+        -0.60463868774286256, -0.64540660354422874, 0.7207912790714488,
+        0, -0.79649987902358721, -0.79649987902358721,
+        -0.79649987902358721, 0.48994081744989693, 0.13673128690785957,
+        1, 0, 0,
+        0, -0.58601050459699899, -0.67953255050443717,
+    };
+    const double ref[6] = {1.91006392, 1.35928854, 0.92683629, 0.36223956, 0.28574573, 0.20423653};
+    double U[36], s[6], V[36], WK[WORK_MAX];
+    assert_int_equal(armctl_la_svd(A, 6, 6, U, s, V, WK), ARMCTL_OK);
+    for (int j = 0; j < 6; j++)
+        assert_true(fabs(s[j] - ref[j]) < 1e-8);
+    check_svd_pinv(A, 6, 6, TOL, 1e-10);
+}
+
 static void test_hilbert(void **state)
 {
     double WK[WORK_MAX];
@@ -478,7 +506,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_products), cmocka_unit_test(test_cholesky),
         cmocka_unit_test(test_ldl),      cmocka_unit_test(test_lu_det_inv),
-        cmocka_unit_test(test_svd_pinv), cmocka_unit_test(test_work_sizes), cmocka_unit_test(test_hilbert),
+        cmocka_unit_test(test_svd_pinv), cmocka_unit_test(test_work_sizes),
+        cmocka_unit_test(test_svd_ur5_jacobian), cmocka_unit_test(test_hilbert),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests_name("la", tests, NULL, NULL);
