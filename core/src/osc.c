@@ -25,7 +25,52 @@ size_t armctl_osc_lambda_work(int m, int n)
 {
     if (m < 1 || m > ARMCTL_NMAX || n < 1 || n > ARMCTL_NMAX)
         return 0;
-    return (size_t)m * n + (size_t)m * m + armctl_la_pinv_work(m, m);
+    return (size_t)m * n + 2 * (size_t)m * m + armctl_la_pinv_work(m, m);
+}
+
+/* The branch of 2.1 step 2 on a formed Lambda^-1 (Mxi, m x m): one LU gives
+ * the determinant and, when it is large enough, the inverse. LU: m m
+ * doubles, pw: armctl_la_pinv_work(m, m). */
+static int lambda_of(const double Mxi[], int m, double det_threshold, int strict, double Mx[],
+                     int *singular, double *det, double LU[], double pw[])
+{
+    int piv[ARMCTL_NMAX], sign;
+    int rc = armctl_la_lu(Mxi, m, LU, piv, &sign);
+    if (rc && rc != ARMCTL_ESINGULAR)
+        return rc;
+    double d = sign;
+    for (int i = 0; i < m; i++)
+        d *= LU[(size_t)i * m + i];
+    *det = d;
+    const int invert = strict ? fabs(d) > det_threshold : fabs(d) >= det_threshold;
+    if (invert && rc == ARMCTL_OK) {
+        /* column c of Lambda solves Lambda^-1 x = e_c */
+        for (int c = 0; c < m; c++) {
+            double x[ARMCTL_NMAX];
+            for (int i = 0; i < m; i++) {
+                const double *li = LU + (size_t)i * m;
+                double t = (piv[i] == c) ? 1.0 : 0.0;
+                for (int j = 0; j < i; j++)
+                    t -= li[j] * x[j];
+                x[i] = t;
+            }
+            for (int i = m - 1; i >= 0; i--) {
+                const double *ui = LU + (size_t)i * m;
+                double t = x[i];
+                for (int j = i + 1; j < m; j++)
+                    t -= ui[j] * x[j];
+                x[i] = t / ui[i];
+            }
+            for (int i = 0; i < m; i++)
+                Mx[(size_t)i * m + c] = x[i];
+        }
+        *singular = 0;
+        return ARMCTL_OK;
+    }
+    /* below the threshold, or |det| above it yet singular to working
+     * precision (a huge badly scaled matrix): the pseudo-inverse */
+    *singular = 1;
+    return armctl_la_pinv(Mxi, m, m, ARMCTL_OSC_PINV_RCOND, Mx, pw);
 }
 
 int armctl_osc_lambda(const double Js[], int m, int n, const double Minv[], double det_threshold,
@@ -36,26 +81,100 @@ int armctl_osc_lambda(const double Js[], int m, int n, const double Minv[], doub
         return ARMCTL_ESIZE;
     double *JM = work;                        /* m x n: Js Minv */
     double *Mxi = JM + (size_t)m * n;         /* m x m: Lambda^-1 */
-    double *pw = Mxi + (size_t)m * m;         /* pinv's work */
+    double *LU = Mxi + (size_t)m * m;         /* m x m: its LU factors */
+    double *pw = LU + (size_t)m * m;          /* pinv's work */
     armctl_la_mul(Js, Minv, m, n, n, JM);
     armctl_la_mul_nt(JM, Js, m, n, m, Mxi);
-    double d;
-    int rc = armctl_la_det(Mxi, m, &d);
-    if (rc)
-        return rc;
-    *det = d;
-    const int invert = strict ? fabs(d) > det_threshold : fabs(d) >= det_threshold;
-    if (invert) {
-        rc = armctl_la_inv(Mxi, m, Mx);
-        if (rc != ARMCTL_ESINGULAR) {
-            *singular = 0;
-            return rc;
+    return lambda_of(Mxi, m, det_threshold, strict, Mx, singular, det, LU, pw);
+}
+
+/* The OSC's own route to the same Lambda, cheaper than forming M^-1: with
+ * M = L L^T (L from armctl_la_chol), W = L^-1 Js^T (n x m) gives
+ * Lambda^-1 = W^T W, exactly symmetric, and JM = Js M^-1 = (L^-T W)^T for
+ * the null-space projector. work as armctl_osc_lambda's (JM first), plus
+ * W (n m) after it. */
+static int lambda_chol(const double Js[], int m, int n, const double L[], double Mx[],
+                       int *lx_mode, int *singular, double *det, double work[])
+{
+    double *JM = work;
+    double *Mxi = JM + (size_t)m * n;
+    double *LU = Mxi + (size_t)m * m;
+    double *pw = LU + (size_t)m * m;
+    double *W = pw + armctl_la_pinv_work(m, m);  /* n x m */
+    double rl[ARMCTL_NMAX]; /* 1 / L_ii: n divisions instead of 2 n m */
+    for (int i = 0; i < n; i++)
+        rl[i] = 1.0 / L[(size_t)i * n + i];
+    for (int r = 0; r < m; r++) {                /* W[:, r] = L^-1 Js[r, :]^T */
+        const double *b = Js + (size_t)r * n;
+        for (int i = 0; i < n; i++) {
+            const double *li = L + (size_t)i * n;
+            double t = b[i];
+            for (int j = 0; j < i; j++)
+                t -= li[j] * W[(size_t)j * m + r];
+            W[(size_t)i * m + r] = t * rl[i];
         }
-        /* |det| above the threshold yet singular to working precision (a huge
-         * badly scaled matrix): the pseudo-inverse is the honest answer */
     }
-    *singular = 1;
-    return armctl_la_pinv(Mxi, m, m, ARMCTL_OSC_PINV_RCOND, Mx, pw);
+    for (int a = 0; a < m; a++)                  /* Lambda^-1 = W^T W */
+        for (int b = 0; b <= a; b++) {
+            double t = 0.0;
+            for (int i = 0; i < n; i++)
+                t += W[(size_t)i * m + a] * W[(size_t)i * m + b];
+            Mxi[(size_t)a * m + b] = Mxi[(size_t)b * m + a] = t;
+        }
+    for (int r = 0; r < m; r++)                  /* JM[r, :] = (L^-T W[:, r])^T */
+        for (int i = n - 1; i >= 0; i--) {
+            double t = W[(size_t)i * m + r];
+            for (int j = i + 1; j < n; j++)
+                t -= L[(size_t)j * n + i] * JM[(size_t)r * n + j];
+            JM[(size_t)r * n + i] = t * rl[i];
+        }
+    /* Lambda^-1 is SPD unless J_s is rank deficient: its Cholesky factor Lx
+     * gives det = prod Lx_ii^2, and in the regular branch Lambda is never
+     * formed: Lambda v is a solve with Lx (two per step instead of inverting
+     * m columns). If the factorisation fails, or the determinant is below
+     * the threshold, the general route decides (LU determinant, inverse or
+     * pseudo-inverse) and Mx holds Lambda itself. */
+    if (armctl_la_chol(Mxi, m, Mx) == ARMCTL_OK) {
+        double d = 1.0;
+        for (int i = 0; i < m; i++)
+            d *= Mx[(size_t)i * m + i];
+        d *= d;
+        if (d >= ARMCTL_OSC_DET_THRESHOLD) {
+            *det = d;
+            *singular = 0;
+            *lx_mode = 1;
+            return ARMCTL_OK;
+        }
+    }
+    *lx_mode = 0;
+    return lambda_of(Mxi, m, ARMCTL_OSC_DET_THRESHOLD, 0, Mx, singular, det, LU, pw);
+}
+
+/* y = Lambda x (m), from the step's form of Lambda (see lambda_chol). y may alias x. */
+static void lambda_apply(const armctl_osc *c, const double x[], double y[])
+{
+    const int m = c->ntask;
+    const double *A = c->Mx;
+    if (!c->lx_mode) {
+        double t[6];
+        armctl_la_mv(A, x, m, m, t);
+        memcpy(y, t, sizeof(double) * (size_t)m);
+        return;
+    }
+    double z[6];
+    for (int i = 0; i < m; i++) { /* Lx z = x */
+        double t = x[i];
+        for (int j = 0; j < i; j++)
+            t -= A[(size_t)i * m + j] * z[j];
+        z[i] = t / A[(size_t)i * m + i];
+    }
+    for (int i = m - 1; i >= 0; i--) { /* Lx^T y = z */
+        double t = z[i];
+        for (int j = i + 1; j < m; j++)
+            t -= A[(size_t)j * m + i] * z[j];
+        z[i] = t / A[(size_t)i * m + i];
+    }
+    memcpy(y, z, sizeof(double) * (size_t)m);
 }
 
 /* ---- configuration ------------------------------------------------------ */
@@ -82,9 +201,9 @@ static size_t osc_doubles(int n)
 {
     const size_t nn = (size_t)n * n;
     return 16 + 6 * (size_t)n + nn + nn + n + n     /* T J M Minv g cdq */
-           + 6 * (size_t)n + 36 + 6 * (size_t)n + nn /* Js Mx Jbar Nproj */
+           + 6 * (size_t)n + 36                      /* Js Mx */
            + 3 * (size_t)n                           /* uc training tmp */
-           + armctl_osc_lambda_work(6, n);
+           + armctl_osc_lambda_work(6, n) + 6 * (size_t)n; /* lw, with lambda_chol's W */
 }
 
 size_t armctl_osc_worksize(const armctl_model *m)
@@ -170,20 +289,33 @@ int armctl_osc_init(armctl_osc *c, const armctl_model *m, const armctl_osc_confi
     c->T = p;        p += 16;
     c->J = p;        p += 6 * (size_t)n;
     c->M = p;        p += nn;
-    c->Minv = p;     p += nn;
+    c->L = p;        p += nn;
     c->g = p;        p += n;
     c->cdq = p;      p += n;
     c->Js = p;       p += 6 * (size_t)n;
     c->Mx = p;       p += 36;
-    c->Jbar = p;     p += 6 * (size_t)n;
-    c->Nproj = p;    p += nn;
     c->uc = p;       p += n;
     c->training = p; p += n;
     c->tmp = p;      p += n;
-    c->lw = p;       p += armctl_osc_lambda_work(6, n);
+    c->lw = p;       p += armctl_osc_lambda_work(6, n) + 6 * (size_t)n;
     assert((size_t)(p - (double *)mem) == osc_doubles(n));
     memset(mem, 0, osc_doubles(n) * sizeof(double));
     return ARMCTL_OK;
+}
+
+void armctl_osc_project(const armctl_osc *c, const double x[], double y[])
+{
+    assert(c && c->T && x && y && x != y);
+    const int n = c->n, nt = c->ntask;
+    double a[6], b[6];
+    armctl_la_mv(c->lw, x, nt, n, a);      /* lw[0 : nt n] = Js Minv */
+    if (c->lx_mode)
+        lambda_apply(c, a, b);             /* Lambda symmetric */
+    else
+        armctl_la_mtv(c->Mx, a, nt, nt, b); /* Lambda^T a */
+    armctl_la_mtv(c->Js, b, nt, n, y);     /* Js^T b */
+    for (int i = 0; i < n; i++)
+        y[i] = x[i] - y[i];
 }
 
 void armctl_osc_reset_integrator(armctl_osc *c)
@@ -265,15 +397,14 @@ int armctl_osc_generate(armctl_osc *c, const double q[], const double dq[], cons
     if (m->osc_terms(q, dq, frame, offset, c->T, c->J, c->M, c->g, k->use_C ? c->cdq : NULL))
         return fail(c, "ref_frame", ARMCTL_EINVAL);
     armctl_add_armature_(m, k->use_armature, c->M);
-    int rc = armctl_la_inv_spd(c->M, n, c->Minv);
+    int rc = armctl_la_chol(c->M, n, c->L);
     if (rc)
         return fail(c, "q", rc);
     for (int r = 0; r < nt; r++)
         armctl_la_copy(c->J + (size_t)c->dof[r] * n, n, c->Js + (size_t)r * n);
     int singular;
     double det;
-    rc = armctl_osc_lambda(c->Js, nt, n, c->Minv, ARMCTL_OSC_DET_THRESHOLD, 0, c->Mx, &singular,
-                           &det, c->lw);
+    rc = lambda_chol(c->Js, nt, n, c->L, c->Mx, &c->lx_mode, &singular, &det, c->lw);
     if (rc)
         return fail(c, "q", rc);
 
@@ -341,7 +472,7 @@ int armctl_osc_generate(armctl_osc *c, const double q[], const double dq[], cons
     double es[6], f[6];
     for (int r = 0; r < nt; r++)
         es[r] = e[c->dof[r]];
-    armctl_la_mv(c->Mx, es, nt, nt, f);
+    lambda_apply(c, es, f);
     for (int r = 0; r < nt; r++)
         armctl_la_axpy(uu, -f[r], c->Js + (size_t)r * n, n, uu);
 
@@ -355,22 +486,15 @@ int armctl_osc_generate(armctl_osc *c, const double q[], const double dq[], cons
         armctl_la_axpy(uu, 1.0, c->g, n, uu);
 
     /* 11: null space, N = I - Js^T Jbar^T with Jbar = Minv Js^T Lambda, so
-     * Jbar^T = Lambda^T (Js Minv) (Minv symmetric) */
-    if (k->n_null > 0) {
-        armctl_la_mul_tn(c->Mx, c->lw, nt, nt, n, c->Jbar); /* lw[0 : nt n] = Js Minv */
-        armctl_la_mul_tn(c->Js, c->Jbar, nt, n, n, c->Nproj);
-        for (size_t i = 0; i < (size_t)n * n; i++)
-            c->Nproj[i] = -c->Nproj[i];
-        for (int i = 0; i < n; i++)
-            c->Nproj[(size_t)i * n + i] += 1.0;
-        for (int j = 0; j < k->n_null; j++) {
-            double ucj[ARMCTL_NMAX], un[ARMCTL_NMAX];
-            rc = armctl_null_generate(k->null_controllers[j], q, dq, c->M, ucj, NULL);
-            if (rc)
-                return fail(c, "null_controllers", rc);
-            armctl_la_mv(c->Nproj, ucj, n, n, un);
-            armctl_la_axpy(uu, 1.0, un, n, uu);
-        }
+     * N x = x - Js^T (Lambda^T ((Js Minv) x)): applied to each u_c as three
+     * small products (O(n m)) rather than by forming N (O(n^2 m)) */
+    for (int j = 0; j < k->n_null; j++) {
+        double ucj[ARMCTL_NMAX], un[ARMCTL_NMAX];
+        rc = armctl_null_generate(k->null_controllers[j], q, dq, c->M, ucj, NULL);
+        if (rc)
+            return fail(c, "null_controllers", rc);
+        armctl_osc_project(c, ucj, un);
+        armctl_la_axpy(uu, 1.0, un, n, uu);
     }
     if (!armctl_la_all_finite(uu, n))
         return fail(c, "q", ARMCTL_ENONFINITE);

@@ -48,6 +48,12 @@ static double maxabs(const double *a, int n)
     return m;
 }
 
+/* M^-1 of the last step's inertia (c->M, armature included), independently of the step. */
+static void minv_of(const armctl_osc *c, double Minv[])
+{
+    assert_int_equal(armctl_la_inv_spd(c->M, c->n, Minv), ARMCTL_OK);
+}
+
 static void osc_init_ok(armctl_osc *c, const armctl_model *m, const armctl_osc_config *cfg)
 {
     assert_true(armctl_osc_worksize(m) <= sizeof WS);
@@ -140,15 +146,17 @@ static void test_projector_annihilates_task(void **state)
                 if (c.singular)
                     continue;
                 tested++;
+                double Minv[N * N];
+                minv_of(&c, Minv);
                 for (int r = 0; r < 5; r++) {
                     for (int i = 0; i < n; i++)
                         x[i] = 10 * (urand(&s) - 0.5);
-                    armctl_la_mv(c.Nproj, x, n, n, Nu);
-                    armctl_la_mv(c.Minv, Nu, n, n, Mi);
+                    armctl_osc_project(&c, x, Nu);
+                    armctl_la_mv(Minv, Nu, n, n, Mi);
                     armctl_la_mv(c.Js, Mi, c.ntask, n, y);
                     /* scale: the same product without the projector */
                     double ref[6];
-                    armctl_la_mv(c.Minv, x, n, n, Mi);
+                    armctl_la_mv(Minv, x, n, n, Mi);
                     armctl_la_mv(c.Js, Mi, c.ntask, n, ref);
                     assert_true(maxabs(y, c.ntask) <= 1e-10 * maxabs(ref, c.ntask));
                 }
@@ -230,7 +238,9 @@ static void test_vmax_caps_task_velocity(void **state)
         tgt[4] += dang[big];
         assert_int_equal(armctl_osc_generate(&c, q, dq, tgt, NULL, m->ee_frame, NULL, u), ARMCTL_OK);
         assert_int_equal(c.singular, 0);
-        armctl_la_mv(c.Minv, u, n, n, Mu);
+        double Minv[36];
+        minv_of(&c, Minv);
+        armctl_la_mv(Minv, u, n, n, Mu);
         armctl_la_mv(c.Js, Mu, 6, n, es);
         for (int i = 0; i < 6; i++)
             es[i] = -es[i];
@@ -283,7 +293,9 @@ static void test_orientation_algorithms_reduce_error(void **state)
                                  ARMCTL_OK);
                 if (c.singular)
                     continue;
-                armctl_la_mv(c.Minv, u, n, n, qdd);
+                double Minv[N * N];
+                minv_of(&c, Minv);
+                armctl_la_mv(Minv, u, n, n, qdd);
                 armctl_rot_euler_to_quat(tgt + 3, rx, qt);
                 m->T(q, m->ee_frame, T);
                 const double R0[9] = {T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]};

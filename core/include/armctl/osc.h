@@ -15,6 +15,8 @@
  *   use_g: u += g (armctl's g HOLDS the arm: abr_control subtracts its g)
  *   null space: u += N u_c for each null controller, N = I - J_s^T Jbar^T,
  *               Jbar = M^-1 J_s^T Lambda.
+ * Lambda^-1 is formed as W^T W with W = L^-1 J_s^T, M = L L^T (Cholesky),
+ * which is cheaper than forming M^-1 and exactly symmetric.
  * M is M + diag(armature) when use_armature is set (default; abr_control
  * has no armature). Differences from abr_control are listed in README.md.
  *
@@ -63,13 +65,14 @@ typedef struct armctl_osc {
     double E[6];                /* integrated error (ki != 0) */
     int axes;                   /* armctl_rot id of 'rxyz' */
     int singular;               /* last step took the pinv branch */
+    int lx_mode;                /* last step: Mx holds the Cholesky factor of Lambda^-1, not Lambda */
     double det;                 /* last step's det(Lambda^-1) */
     const char *err_arg;        /* after a failed call: name of the bad argument */
     /* workspace, carved from the caller's memory by init */
-    double *T, *J, *M, *Minv, *g, *cdq;     /* 16, 6n, nn, nn, n, n */
-    double *Js, *Mx, *Jbar, *Nproj;         /* 6n, 36, 6n (Jbar^T, m x n), nn */
+    double *T, *J, *M, *L, *g, *cdq;        /* 16, 6n, nn, nn (Cholesky factor of M), n, n */
+    double *Js, *Mx;                        /* 6n (m x n used), 36 (m x m: Lambda, or see lx_mode) */
     double *uc, *training, *tmp;            /* n, n, n */
-    double *lw;                             /* armctl_osc_lambda_work(6, n) */
+    double *lw;                             /* armctl_osc_lambda_work(6, n) + 6n; starts with Js M^-1 */
 } armctl_osc;
 
 /* Fill cfg with abr_control's defaults (listed in the struct). */
@@ -99,6 +102,10 @@ int armctl_osc_generate(armctl_osc *c, const double q[] /* ndof */, const double
                         const double offset[3], double u[] /* ndof */);
 /* The training signal of the last successful step (ndof): u before gravity and null space. */
 const double *armctl_osc_training_signal(const armctl_osc *c);
+/* y (ndof) = N x, the null-space projector of the last step (N = I - Js^T
+ * Jbar^T, Jbar = Minv Js^T Lambda; what filters each null controller's
+ * torque). y must not alias x. */
+void armctl_osc_project(const armctl_osc *c, const double x[] /* ndof */, double y[] /* ndof */);
 /* Zero the integrated error. */
 void armctl_osc_reset_integrator(armctl_osc *c);
 /* Task-space inertia of Js (m x n) under Minv (n x n, SPD): Mx (m x m) =
@@ -110,7 +117,7 @@ void armctl_osc_reset_integrator(armctl_osc *c);
 int armctl_osc_lambda(const double Js[] /* m x n */, int m, int n, const double Minv[] /* n x n */,
                       double det_threshold, int strict, double Mx[] /* m x m */, int *singular,
                       double *det, double work[]);
-/* Doubles of work armctl_osc_lambda needs: m n + m m + armctl_la_pinv_work(m, m). */
+/* Doubles of work armctl_osc_lambda needs: m n + 2 m m + armctl_la_pinv_work(m, m). */
 size_t armctl_osc_lambda_work(int m, int n);
 /* Size of armctl_osc / armctl_osc_config, and err_arg, for opaque bindings. */
 size_t armctl_osc_sizeof(void);
