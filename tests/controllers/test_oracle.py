@@ -17,10 +17,11 @@ must stay rare.
 Conditioning: two correct inversions of Lambda^-1 differ by about
 kappa eps, kappa its condition number over the singular values kept.
 Random poses of a 6-DOF arm often come close to a singularity (kappa > 1e5
-for about 10% of UR5 states, measured), where no two implementations agree
-to 1e-12. So the OSC test draws states until 1000 with kappa <= 1e5 have
-been compared at 1e-12 (measured worst over them: 7.5e-13); the others
-are compared too, at max(1e-12, 1e-16 kappa), and counted.
+for 76 of the 1076 UR5 states drawn, 1 of 1001 Jaco2 states), where no two
+implementations agree to 1e-12. So the OSC test draws states until 1000
+with kappa <= 1e5 have been compared at 1e-12 (measured worst relative
+difference over them: 1.5e-13 threejoint, 7.0e-13 ur5, 3.8e-13 jaco2);
+the others are compared too, at max(1e-12, 1e-16 kappa), and counted.
 """
 import itertools
 
