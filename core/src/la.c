@@ -31,13 +31,30 @@ static int bad_size(int n)
     return n < 1 || n > NMAX;
 }
 
-int armctl_la_all_finite(const double a[], int len)
+/* Internal copies of armctl_la_dot / armctl_la_all_finite: calls to the
+ * exported functions from inside the library cannot be inlined (with -fPIC
+ * they may be interposed), and at n <= 16 the call is a large part of the
+ * cost (perf: a fifth of an OSC step was armctl_la_dot calls). */
+static inline double dot_(const double a[], const double b[], int len)
 {
-    assert(a || len == 0);
+    double s = 0.0;
+    for (int i = 0; i < len; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+static inline int all_finite_(const double a[], int len)
+{
     for (int i = 0; i < len; i++)
         if (!isfinite(a[i]))
             return 0;
     return 1;
+}
+
+int armctl_la_all_finite(const double a[], int len)
+{
+    assert(a || len == 0);
+    return all_finite_(a, len);
 }
 
 /* ---- products and helpers ---------------------------------------------- */
@@ -81,14 +98,14 @@ void armctl_la_mul_nt(const double A[], const double B[], int m, int k, int n, d
     assert(C != A && C != B);
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
-            C[(size_t)i * n + j] = armctl_la_dot(A + (size_t)i * k, B + (size_t)j * k, k);
+            C[(size_t)i * n + j] = dot_(A + (size_t)i * k, B + (size_t)j * k, k);
 }
 
 void armctl_la_mv(const double A[], const double x[], int m, int n, double y[])
 {
     assert(A && x && y && m >= 0 && n >= 0 && y != x);
     for (int i = 0; i < m; i++)
-        y[i] = armctl_la_dot(A + (size_t)i * n, x, n);
+        y[i] = dot_(A + (size_t)i * n, x, n);
 }
 
 void armctl_la_mtv(const double A[], const double x[], int m, int n, double y[])
@@ -152,10 +169,7 @@ void armctl_la_symmetrize(int n, double A[])
 double armctl_la_dot(const double a[], const double b[], int len)
 {
     assert(a && b && len >= 0);
-    double s = 0.0;
-    for (int i = 0; i < len; i++)
-        s += a[i] * b[i];
-    return s;
+    return dot_(a, b, len);
 }
 
 double armctl_la_norm(const double a[], int len)
@@ -183,7 +197,7 @@ double armctl_la_norm(const double a[], int len)
 static int lower_finite(const double A[], int n)
 {
     for (int i = 0; i < n; i++)
-        if (!armctl_la_all_finite(A + (size_t)i * n, i + 1))
+        if (!all_finite_(A + (size_t)i * n, i + 1))
             return 0;
     return 1;
 }
@@ -198,19 +212,23 @@ int armctl_la_chol(const double A[], int n, double L[])
     if (!lower_finite(A, n))
         return ARMCTL_ENONFINITE;
     /* Row-by-row Cholesky-Crout: each L_ij overwrites only A_ij, read just
-     * before, so L may alias A. */
+     * before, so L may alias A. The off-diagonal entries multiply by the
+     * pivots' reciprocals (n divisions, not n(n-1)/2 in the dependency
+     * chain: a third of the time of a 6 x 6 factorisation). */
+    double rinv[NMAX];
     for (int i = 0; i < n; i++) {
         double *li = L + (size_t)i * n;
         for (int j = 0; j < i; j++) {
             const double *lj = L + (size_t)j * n;
-            li[j] = (A[(size_t)i * n + j] - armctl_la_dot(li, lj, j)) / lj[j];
+            li[j] = (A[(size_t)i * n + j] - dot_(li, lj, j)) * rinv[j];
         }
         const double aii = A[(size_t)i * n + i];
-        const double d = aii - armctl_la_dot(li, li, i);
+        const double d = aii - dot_(li, li, i);
         /* d carries rounding of about n*eps*aii (the subtracted sum is <= aii) */
         if (!(d > n * DBL_EPSILON * fabs(aii)))
             return ARMCTL_ESINGULAR;
         li[i] = sqrt(d);
+        rinv[i] = 1.0 / li[i];
         for (int j = i + 1; j < n; j++)
             li[j] = 0.0;
     }
@@ -222,7 +240,7 @@ static void chol_solve1(const double L[], int n, double x[])
 {
     for (int i = 0; i < n; i++) { /* L y = b */
         const double *li = L + (size_t)i * n;
-        x[i] = (x[i] - armctl_la_dot(li, x, i)) / li[i];
+        x[i] = (x[i] - dot_(li, x, i)) / li[i];
     }
     for (int i = n - 1; i >= 0; i--) { /* L^T x = y */
         double s = x[i];
@@ -237,7 +255,7 @@ int armctl_la_chol_solve(const double L[], int n, const double B[], int k, doubl
     assert(L && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!armctl_la_all_finite(B, n * k))
+    if (!all_finite_(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++)
         if (L[(size_t)i * n + i] == 0.0 || !isfinite(L[(size_t)i * n + i]))
@@ -313,7 +331,7 @@ int armctl_la_ldl_solve(const double L[], const double d[], int n, const double 
     assert(L && d && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!armctl_la_all_finite(B, n * k))
+    if (!all_finite_(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++)
         if (d[i] == 0.0 || !isfinite(d[i]))
@@ -323,7 +341,7 @@ int armctl_la_ldl_solve(const double L[], const double d[], int n, const double 
         for (int i = 0; i < n; i++)
             x[i] = B[(size_t)i * k + c];
         for (int i = 0; i < n; i++) /* unit L */
-            x[i] -= armctl_la_dot(L + (size_t)i * n, x, i);
+            x[i] -= dot_(L + (size_t)i * n, x, i);
         for (int i = 0; i < n; i++)
             x[i] /= d[i];
         for (int i = n - 1; i >= 0; i--)
@@ -342,7 +360,7 @@ int armctl_la_lu(const double A[], int n, double LU[], int piv[], int *sign)
     assert(A && LU && piv && sign);
     if (bad_size(n))
         return ARMCTL_ESIZE;
-    if (!armctl_la_all_finite(A, n * n))
+    if (!all_finite_(A, n * n))
         return ARMCTL_ENONFINITE;
     double amax = 0.0;
     for (int i = 0; i < n * n; i++)
@@ -391,7 +409,7 @@ int armctl_la_lu_solve(const double LU[], const int piv[], int n, const double B
     assert(LU && piv && B && X);
     if (bad_size(n) || bad_size(k))
         return ARMCTL_ESIZE;
-    if (!armctl_la_all_finite(B, n * k))
+    if (!all_finite_(B, n * k))
         return ARMCTL_ENONFINITE;
     for (int i = 0; i < n; i++) {
         assert(piv[i] >= 0 && piv[i] < n);
@@ -403,7 +421,7 @@ int armctl_la_lu_solve(const double LU[], const int piv[], int n, const double B
         for (int i = 0; i < n; i++)
             x[i] = B[(size_t)piv[i] * k + c];
         for (int i = 0; i < n; i++)
-            x[i] -= armctl_la_dot(LU + (size_t)i * n, x, i);
+            x[i] -= dot_(LU + (size_t)i * n, x, i);
         for (int i = n - 1; i >= 0; i--) {
             const double *ui = LU + (size_t)i * n;
             double t = x[i];
@@ -447,7 +465,7 @@ int armctl_la_inv(const double A[], int n, double X[])
         for (int i = 0; i < n; i++)
             x[i] = (piv[i] == c) ? 1.0 : 0.0;
         for (int i = 0; i < n; i++)
-            x[i] -= armctl_la_dot(LU + (size_t)i * n, x, i);
+            x[i] -= dot_(LU + (size_t)i * n, x, i);
         for (int i = n - 1; i >= 0; i--) {
             const double *ui = LU + (size_t)i * n;
             double t = x[i];
@@ -581,7 +599,7 @@ int armctl_la_svd(const double A[], int m, int n, double U[], double s[], double
     assert(A && U && s && V && work);
     if (bad_size(m) || bad_size(n))
         return ARMCTL_ESIZE;
-    if (!armctl_la_all_finite(A, m * n))
+    if (!all_finite_(A, m * n))
         return ARMCTL_ENONFINITE;
     /* Scale by a power of two (exact) so squared column norms cannot overflow
      * or underflow; undone on s at the end. */

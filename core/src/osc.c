@@ -89,26 +89,26 @@ int armctl_osc_lambda(const double Js[], int m, int n, const double Minv[], doub
 }
 
 /* The OSC's own route to the same Lambda, cheaper than forming M^-1: with
- * M = L L^T (L from armctl_la_chol), W = L^-1 Js^T (n x m) gives
- * Lambda^-1 = W^T W, exactly symmetric, and JM = Js M^-1 = (L^-T W)^T for
- * the null-space projector. work as armctl_osc_lambda's (JM first), plus
- * W (n m) after it. */
-static int lambda_chol(const double Js[], int m, int n, const double L[], double Mx[],
-                       int *lx_mode, int *singular, double *det, double work[])
+ * M = L L^T (c->L, armctl_la_chol), W = L^-1 Js^T (n x m, c->W) gives
+ * Lambda^-1 = W^T W, exactly symmetric; and Js M^-1 x = W^T (L^-1 x), which
+ * is all the null-space projector needs (armctl_osc_project). c->rl gets
+ * 1 / L_ii (n divisions instead of one per entry). work: the Lambda^-1
+ * (m m), its LU (m m) and the pseudo-inverse's work. */
+static int lambda_chol(armctl_osc *c, double *det, int *singular)
 {
-    double *JM = work;
-    double *Mxi = JM + (size_t)m * n;
+    const int m = c->ntask, n = c->n;
+    const double *L = c->L, *Js = c->Js;
+    double *W = c->W, *rl = c->rl, *Mx = c->Mx;
+    double *Mxi = c->lw;
     double *LU = Mxi + (size_t)m * m;
     double *pw = LU + (size_t)m * m;
-    double *W = pw + armctl_la_pinv_work(m, m);  /* n x m */
-    double rl[ARMCTL_NMAX]; /* 1 / L_ii: n divisions instead of 2 n m */
     for (int i = 0; i < n; i++)
         rl[i] = 1.0 / L[(size_t)i * n + i];
     for (int r = 0; r < m; r++) {                /* W[:, r] = L^-1 Js[r, :]^T */
-        const double *b = Js + (size_t)r * n;
+        const double *bb = Js + (size_t)r * n;
         for (int i = 0; i < n; i++) {
             const double *li = L + (size_t)i * n;
-            double t = b[i];
+            double t = bb[i];
             for (int j = 0; j < i; j++)
                 t -= li[j] * W[(size_t)j * m + r];
             W[(size_t)i * m + r] = t * rl[i];
@@ -120,13 +120,6 @@ static int lambda_chol(const double Js[], int m, int n, const double L[], double
             for (int i = 0; i < n; i++)
                 t += W[(size_t)i * m + a] * W[(size_t)i * m + b];
             Mxi[(size_t)a * m + b] = Mxi[(size_t)b * m + a] = t;
-        }
-    for (int r = 0; r < m; r++)                  /* JM[r, :] = (L^-T W[:, r])^T */
-        for (int i = n - 1; i >= 0; i--) {
-            double t = W[(size_t)i * m + r];
-            for (int j = i + 1; j < n; j++)
-                t -= L[(size_t)j * n + i] * JM[(size_t)r * n + j];
-            JM[(size_t)r * n + i] = t * rl[i];
         }
     /* Lambda^-1 is SPD unless J_s is rank deficient: its Cholesky factor Lx
      * gives det = prod Lx_ii^2, and in the regular branch Lambda is never
@@ -140,13 +133,15 @@ static int lambda_chol(const double Js[], int m, int n, const double L[], double
             d *= Mx[(size_t)i * m + i];
         d *= d;
         if (d >= ARMCTL_OSC_DET_THRESHOLD) {
+            for (int i = 0; i < m; i++)
+                c->rlx[i] = 1.0 / Mx[(size_t)i * m + i];
             *det = d;
             *singular = 0;
-            *lx_mode = 1;
+            c->lx_mode = 1;
             return ARMCTL_OK;
         }
     }
-    *lx_mode = 0;
+    c->lx_mode = 0;
     return lambda_of(Mxi, m, ARMCTL_OSC_DET_THRESHOLD, 0, Mx, singular, det, LU, pw);
 }
 
@@ -166,13 +161,13 @@ static void lambda_apply(const armctl_osc *c, const double x[], double y[])
         double t = x[i];
         for (int j = 0; j < i; j++)
             t -= A[(size_t)i * m + j] * z[j];
-        z[i] = t / A[(size_t)i * m + i];
+        z[i] = t * c->rlx[i];
     }
     for (int i = m - 1; i >= 0; i--) { /* Lx^T y = z */
         double t = z[i];
         for (int j = i + 1; j < m; j++)
             t -= A[(size_t)j * m + i] * z[j];
-        z[i] = t / A[(size_t)i * m + i];
+        z[i] = t * c->rlx[i];
     }
     memcpy(y, z, sizeof(double) * (size_t)m);
 }
@@ -203,7 +198,7 @@ static size_t osc_doubles(int n)
     return 16 + 6 * (size_t)n + nn + nn + n + n     /* T J M Minv g cdq */
            + 6 * (size_t)n + 36                      /* Js Mx */
            + 3 * (size_t)n                           /* uc training tmp */
-           + armctl_osc_lambda_work(6, n) + 6 * (size_t)n; /* lw, with lambda_chol's W */
+           + armctl_osc_lambda_work(6, n) + 6 * (size_t)n + n; /* lw, W, rl */
 }
 
 size_t armctl_osc_worksize(const armctl_model *m)
@@ -297,7 +292,9 @@ int armctl_osc_init(armctl_osc *c, const armctl_model *m, const armctl_osc_confi
     c->uc = p;       p += n;
     c->training = p; p += n;
     c->tmp = p;      p += n;
-    c->lw = p;       p += armctl_osc_lambda_work(6, n) + 6 * (size_t)n;
+    c->lw = p;       p += armctl_osc_lambda_work(6, n);
+    c->W = p;        p += 6 * (size_t)n;
+    c->rl = p;       p += n;
     assert((size_t)(p - (double *)mem) == osc_doubles(n));
     memset(mem, 0, osc_doubles(n) * sizeof(double));
     return ARMCTL_OK;
@@ -307,8 +304,20 @@ void armctl_osc_project(const armctl_osc *c, const double x[], double y[])
 {
     assert(c && c->T && x && y && x != y);
     const int n = c->n, nt = c->ntask;
-    double a[6], b[6];
-    armctl_la_mv(c->lw, x, nt, n, a);      /* lw[0 : nt n] = Js Minv */
+    double a[6], b[6], t[ARMCTL_NMAX];
+    for (int i = 0; i < n; i++) {          /* t = L^-1 x */
+        const double *li = c->L + (size_t)i * n;
+        double s = x[i];
+        for (int j = 0; j < i; j++)
+            s -= li[j] * t[j];
+        t[i] = s * c->rl[i];
+    }
+    for (int r = 0; r < nt; r++) {         /* a = W^T t = Js M^-1 x */
+        double s = 0.0;
+        for (int i = 0; i < n; i++)
+            s += c->W[(size_t)i * nt + r] * t[i];
+        a[r] = s;
+    }
     if (c->lx_mode)
         lambda_apply(c, a, b);             /* Lambda symmetric */
     else
@@ -404,7 +413,7 @@ int armctl_osc_generate(armctl_osc *c, const double q[], const double dq[], cons
         armctl_la_copy(c->J + (size_t)c->dof[r] * n, n, c->Js + (size_t)r * n);
     int singular;
     double det;
-    rc = lambda_chol(c->Js, nt, n, c->L, c->Mx, &c->lx_mode, &singular, &det, c->lw);
+    rc = lambda_chol(c, &det, &singular);
     if (rc)
         return fail(c, "q", rc);
 

@@ -72,7 +72,9 @@ typedef struct armctl_osc {
     double *T, *J, *M, *L, *g, *cdq;        /* 16, 6n, nn, nn (Cholesky factor of M), n, n */
     double *Js, *Mx;                        /* 6n (m x n used), 36 (m x m: Lambda, or see lx_mode) */
     double *uc, *training, *tmp;            /* n, n, n */
-    double *lw;                             /* armctl_osc_lambda_work(6, n) + 6n; starts with Js M^-1 */
+    double *lw;                             /* armctl_osc_lambda_work(6, n) */
+    double *W, *rl;                         /* n x m: L^-1 Js^T; n: 1 / L_ii */
+    double rlx[6];                          /* lx_mode: 1 / diagonal of Lambda^-1's factor */
 } armctl_osc;
 
 /* Fill cfg with abr_control's defaults (listed in the struct). */
