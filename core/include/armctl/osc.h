@@ -15,8 +15,12 @@
  *   use_g: u += g (armctl's g HOLDS the arm: abr_control subtracts its g)
  *   null space: u += N u_c for each null controller, N = I - J_s^T Jbar^T,
  *               Jbar = M^-1 J_s^T Lambda.
- * Lambda^-1 is formed as W^T W with W = L^-1 J_s^T, M = L L^T (Cholesky),
- * which is cheaper than forming M^-1 and exactly symmetric.
+ * How (same maths, cheaper): M = L L^T (Cholesky), W = L^-1 J_s^T,
+ * Lambda^-1 = W^T W (exactly symmetric); in the regular branch Lambda stays
+ * as the Cholesky factor of Lambda^-1 (its determinant decides the branch)
+ * and is applied by solves; N u_c = u_c - J_s^T Lambda W^T L^-1 u_c is
+ * applied without forming N. About 0.85 us per 6-DOF step with one null
+ * controller (tools/bench/README.md).
  * M is M + diag(armature) when use_armature is set (default; abr_control
  * has no armature). Differences from abr_control are listed in README.md.
  *
