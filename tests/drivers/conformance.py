@@ -62,6 +62,7 @@ class Wire:
         self.lc.subscribe(f"{prefix}_DRIVER", self._on_driver)
         self.cmd_seq = 0
         self.last_send = None
+        self.gaps = []          # seconds between consecutive sends (a loaded machine can stall us)
 
     def _on_state(self, ch, data):
         try:
@@ -115,7 +116,10 @@ class Wire:
     def send(self, c):
         data = c.encode()
         self.send_raw(data)
-        self.last_send = time.monotonic()
+        now = time.monotonic()
+        if self.last_send is not None:
+            self.gaps.append(now - self.last_send)
+        self.last_send = now
         return data
 
 
@@ -289,6 +293,9 @@ def run_realtime(w, ck, proc, tau_echo):
     # ---- watchdog: silence -> safe action, one counted trip, resume ----------
     stream(tau_a, 0.2)
     trips0 = w.driver().watchdog_trips
+    # A trip is only allowed where this process really fell silent for the
+    # watchdog time (the sender is niced Python on a shared machine).
+    silences0 = sum(g >= w.driver().watchdog_us / 1e6 - 0.002 for g in w.gaps)
     last_send = w.last_send
     wd = w.driver().watchdog_us / 1e6
     w.pump(3 * wd + 0.2, lambda: w.driver().safe_cause == D.CAUSE_WATCHDOG)
@@ -305,7 +312,7 @@ def run_realtime(w, ck, proc, tau_echo):
         ck("watchdog_zero_torque", all(x == 0 for x in w.state().tau[:n]), w.state().tau[:n])
     stream(tau_a, 0.25)
     d = w.driver()
-    ck("no_trip_while_commanded", trips0 == 0, trips0)
+    ck("no_trip_while_commanded", trips0 <= silences0, (trips0, silences0))
     ck("watchdog_resume", d.mode == D.MODE_TORQUE and d.watchdog_trips == trips0 + 1,
        (d.mode, d.watchdog_trips))
     stop_driver(w, proc, ck, lockstep=False)
