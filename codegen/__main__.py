@@ -3,7 +3,7 @@ import argparse
 import sys
 
 from .build import generate
-from .sources import ModelError
+from .errors import ModelError
 
 
 def main(argv=None):

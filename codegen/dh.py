@@ -25,7 +25,7 @@ import tomllib
 import numpy as np
 
 from . import mjcf_writer as W
-from .sources import ModelError
+from .errors import ModelError, check_name, read_text
 
 _TOP_KEYS = {"name", "convention", "gravity", "rest", "base", "ee", "link"}
 _LINK_KEYS = {"name", "joint", "type", "a", "alpha", "d", "theta", "limits", "effort",
@@ -68,7 +68,7 @@ class _Ctx:
     def name(self, v, where):
         if not isinstance(v, str) or not v:
             raise self.err(where, "expected a non-empty string, got %r" % (v,))
-        return v
+        return check_name(self.path, where, v)
 
     def pose(self, tbl, where):
         if not isinstance(tbl, dict):
@@ -89,7 +89,7 @@ def parse(path):
     path = pathlib.Path(path)
     cx = _Ctx(path)
     try:
-        doc = tomllib.loads(path.read_text())
+        doc = tomllib.loads(read_text(path))
     except tomllib.TOMLDecodeError as e:
         raise ModelError("%s: not valid TOML: %s" % (path, e)) from None
     extra = sorted(set(doc) - _TOP_KEYS)
@@ -102,7 +102,8 @@ def parse(path):
     if conv not in ("standard", "modified"):
         raise cx.err("convention", "unknown convention %r (expected \"standard\" or \"modified\")" % (conv,))
     out = {"convention": conv}
-    out["name"] = cx.name(doc.get("name", path.name.split(".")[0]), "name")
+    # the file name is not the model's to police: only a written name is checked
+    out["name"] = cx.name(doc["name"], "name") if "name" in doc else path.name.split(".")[0]
     out["gravity"] = cx.vector(doc.get("gravity", [0.0, 0.0, -9.81]), 3, "gravity")
     out["base"] = cx.pose(doc.get("base", {}), "[base]")
     out["ee"] = cx.pose(doc.get("ee", {}), "[ee]")
@@ -111,6 +112,8 @@ def parse(path):
         raise cx.err("top level", "missing [[link]] rows")
     if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
         raise cx.err("[[link]]", "expected one or more [[link]] tables")
+    if len(rows) > 16:   # every row is a joint; refused here, before the bodies nest that deep
+        raise cx.err("[[link]]", "%d rows; armctl supports at most ARMCTL_NMAX = 16 joints" % len(rows))
     links = []
     names, jnames = set(), set()
     for i, r in enumerate(rows, start=1):

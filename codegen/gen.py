@@ -235,7 +235,7 @@ class Model:
         names = [f[0] for f in self.frames]
         if len(set(names)) != len(names):
             dup = sorted({x for x in names if names.count(x) > 1})
-            from .sources import ModelError
+            from .errors import ModelError
             raise ModelError(f"{arm.source}: frame names collide: {', '.join(dup)} "
                              "(bodies and sites share one namespace in armctl; rename one)")
         self.ee_frame = names.index(arm.ee_site)

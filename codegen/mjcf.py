@@ -19,7 +19,7 @@ import re
 import xml.etree.ElementTree as ET
 
 from .ir import Arm, Body, Inertial, Joint, Site
-from .sources import ModelError
+from .errors import MAX_DEPTH, ModelError, check_name
 
 # ---------------------------------------------------------------- small maths
 
@@ -132,6 +132,8 @@ _ACTUATOR_TAGS = ("general", "motor", "position", "velocity", "intvelocity", "da
                   "cylinder", "muscle", "adhesion")
 _BODY_CHILDREN = ("body", "joint", "freejoint", "geom", "site", "inertial", "camera", "light")
 _ORIENT = {"quat", "axisangle", "xyaxes", "zaxis", "euler"}
+# Elements whose name / class / childclass attributes are checked (codegen/errors.py NAME_RULE).
+_NAMED = ("body", "joint", "freejoint", "site", "default")
 # MuJoCo 2.2's attributes of the elements codegen reads (it rejects anything else).
 _ATTRS = {
     "body": {"name", "childclass", "pos", "mocap", "user"} | _ORIENT,
@@ -226,10 +228,17 @@ class _Reader:
             if k not in allowed:
                 self.fail(el, f"unknown attribute \"{k}\" (MuJoCo 2.2 rejects it too)")
 
+    def check_names(self, el):
+        """Every name-like attribute that can reach C or armctl's frame names (codegen/errors.py)."""
+        for attr in ("name", "class", "childclass"):
+            if attr in el.attrib and el.tag in _NAMED:
+                check_name(self.source, "<%s>" % el.tag, el.attrib[attr], attr)
+
     def _read_default(self, d, parent, top=False):
         name = d.get("class", "main" if top else None)
         if name is None:
             self.fail(d, "nested <default> needs a class attribute")
+        self.check_names(d)
         tags = {}
         for ch in d:
             if ch.tag == "default":
@@ -349,11 +358,14 @@ def parse(text, source, ee="EE", name=None):
 
     qadr = [0]
 
-    def walk(el, cls, parent):
+    def walk(el, cls, parent, depth=0):
         nid = len(nodes)
+        if depth > MAX_DEPTH:
+            r.fail(el, f"bodies nested more than {MAX_DEPTH} deep (codegen's limit)")
         for ch in el.iter():
             if ch.tag != "body" or ch is el:
                 r.check_attrs(ch)
+                r.check_names(ch)
         r.check_attrs(el) if el.tag == "body" else None
         node = {"el": el, "cls": cls, "parent": parent, "id": nid, "children": [], "joints": [],
                 "sites": []}
@@ -372,7 +384,7 @@ def parse(text, source, ee="EE", name=None):
             elif ch.tag == "site":
                 node["sites"].append((ch, r.attrs(ch, inner)))
         for ch in el.findall("body"):
-            node["children"].append(walk(ch, inner, nid))
+            node["children"].append(walk(ch, inner, nid, depth + 1))
         return nid
 
     walk(world, "main", None)
@@ -642,8 +654,8 @@ def parse(text, source, ee="EE", name=None):
     model = r.root.get("model", "arm")
     if name is None:
         name = re.sub(r"\W", "_", model)
-    if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
-        raise ModelError(f"{src}: arm name \"{name}\" is not a C identifier")
+    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]{0,63}", name):
+        raise ModelError(f"{src}: arm name {name!r} is not a C identifier of at most 64 characters")
     if not joints:
         raise ModelError(f"{src}: no joints between the world and site \"{ee}\"")
     if len(joints) > 16:

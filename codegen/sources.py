@@ -12,9 +12,7 @@ Every problem is a ModelError whose message names the file and the element.
 """
 import pathlib
 
-
-class ModelError(Exception):
-    """A model file is unsupported or malformed; the message names the file and element."""
+from .errors import ModelError, read_text
 
 
 def ee_site(path, ee="EE"):
@@ -33,7 +31,7 @@ def to_mjcf(path, ee="EE"):
         raise ModelError(f"{path}: no such file")
     suffix = path.suffix.lower()
     if suffix == ".xml":
-        return path.read_text()
+        return read_text(path)
     if suffix == ".urdf":
         from . import urdf
         return urdf.to_mjcf(path, None if ee == "EE" else ee)

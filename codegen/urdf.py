@@ -16,7 +16,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from . import mjcf_writer as W
-from .sources import ModelError
+from .errors import MAX_DEPTH, ModelError, check_name, read_text
 
 EE_NAMES = ("EE", "ee_link", "tool0")   # first existing link wins, else the deepest leaf
 
@@ -142,15 +142,17 @@ def parse(path, ee=None):
     path = pathlib.Path(path)
     cx = _Ctx(path)
     try:
-        root_el = ET.fromstring(path.read_text())
+        root_el = ET.fromstring(read_text(path))
     except ET.ParseError as e:
         raise ModelError("%s: not well-formed XML: %s" % (path, e)) from None
     if root_el.tag != "robot":
         raise cx.err("<%s>" % root_el.tag, "the root element must be <robot>")
     name = root_el.get("name") or path.name.split(".")[0]
+    if root_el.get("name") is not None:
+        check_name(path, "<robot>", name)
     links = {}
     for el in root_el.findall("link"):
-        ln = cx.attr(el, "name", "<link>", required=True)
+        ln = check_name(path, "<link>", cx.attr(el, "name", "<link>", required=True))
         if ln in links:
             raise cx.err("link '%s'" % ln, "duplicate link name")
         links[ln] = el
@@ -160,7 +162,7 @@ def parse(path, ee=None):
     parent_of = {}    # child link -> joint name
     children = {ln: [] for ln in links}   # parent link -> [joint names], document order
     for el in root_el.findall("joint"):
-        jn = cx.attr(el, "name", "<joint>", required=True)
+        jn = check_name(path, "<joint>", cx.attr(el, "name", "<joint>", required=True))
         where = "joint '%s'" % jn
         if jn in joints:
             raise cx.err(where, "duplicate joint name")
@@ -203,6 +205,8 @@ def parse(path, ee=None):
             c = joints[jn]["child"]
             seen.add(c)
             depth[c] = depth[ln] + 1
+            if depth[c] > MAX_DEPTH:
+                raise cx.err("link '%s'" % c, "links nested more than %d deep (codegen's limit)" % MAX_DEPTH)
             stack.append(c)
     unreached = [ln for ln in links if ln not in seen]
     if unreached:
