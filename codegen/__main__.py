@@ -2,7 +2,6 @@
 import argparse
 import sys
 
-from .build import generate
 from .errors import ModelError
 
 
@@ -17,6 +16,8 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     a = ap.parse_args(argv)
     try:
+        # imported here: choosing the engine (ARMCTL_SYMBOLIC) may itself fail, with a message
+        from .build import generate
         generate(a.model, a.name, a.out, a.ee, a.shared, progress=not a.quiet)
     except ModelError as e:
         sys.stderr.write("codegen: error: %s\n" % e)

@@ -11,7 +11,7 @@ import sys
 import textwrap
 import time
 
-import symengine as se
+from . import symbolic as sym
 
 
 VERSION = "armctl-codegen 1.0"
@@ -68,26 +68,12 @@ class Printer:
             return fnum(v) if v >= 0 else "(" + fnum(v) + ")"
         if e.is_Symbol:
             return self.sym(e)
-        if isinstance(e, se.Add):
-            terms = sorted((self.term(a) for a in e.args), key=lambda t: (t[0] is None, t[1]))
-            out = ""
-            for i, (neg, body) in enumerate(terms):
-                if neg is None:       # the constant
-                    v = body
-                    if i == 0:
-                        out += fnum(v) if v >= 0 else "-" + fnum(-v)
-                    else:
-                        out += (" + " + fnum(v)) if v >= 0 else (" - " + fnum(-v))
-                    continue
-                if i == 0:
-                    out += ("-" if neg else "") + body
-                else:
-                    out += (" - " if neg else " + ") + body
-            return out
-        if isinstance(e, se.Mul):
+        if isinstance(e, sym.Add):
+            return self.add_text(self.terms(e))
+        if isinstance(e, sym.Mul):
             neg, body = self.term(e)
             return ("-" if neg else "") + body
-        if isinstance(e, se.Pow):
+        if isinstance(e, sym.Pow):
             b, x = e.args
             if x.is_Integer:
                 k = int(x)
@@ -101,14 +87,48 @@ class Printer:
                 if k == -2:
                     return "(1.0/(%s*%s))" % (bs, bs)
             return "pow(%s, %s)" % (self(b), self(x))
-        if isinstance(e, se.cos):
-            return "cos(%s)" % self(e.args[0])
-        if isinstance(e, se.sin):
-            return "sin(%s)" % self(e.args[0])
+        if isinstance(e, (sym.cos, sym.sin)):
+            neg, body = self.trig(e)
+            return ("-" if neg else "") + body
         raise TypeError("cannot print %r" % (e,))
 
+    def terms(self, e):
+        """The (negative?, text) terms of a sum (a single term if e is not one), in print order:
+        sorted by text, the constant (None, value) last."""
+        ts = [self.term(a) for a in e.args] if isinstance(e, sym.Add) else [self.term(e)]
+        return sorted(ts, key=lambda t: (t[0] is None, t[1]))
+
+    def add_text(self, terms):
+        out = ""
+        for i, (neg, body) in enumerate(terms):
+            if neg is None:       # the constant
+                v = body
+                if i == 0:
+                    out += fnum(v) if v >= 0 else "-" + fnum(-v)
+                else:
+                    out += (" + " + fnum(v)) if v >= 0 else (" - " + fnum(-v))
+                continue
+            if i == 0:
+                out += ("-" if neg else "") + body
+            else:
+                out += (" - " if neg else " + ") + body
+        return out
+
+    def trig(self, e):
+        """(negative?, text) of cos(x) or sin(x) in ONE form whatever the engine made of it:
+        SymPy and symengine normalise the sign inside differently (cos(q - r) against
+        cos(-q + r), sin(q - r) against -sin(-q + r)). x is printed with its first term
+        positive, by cos(-x) = cos(x) and sin(-x) = -sin(x), which hold exactly in IEEE
+        arithmetic (fl(a - b) = -fl(b - a), and libm's sin is odd)."""
+        ts = self.terms(e.args[0])
+        flip = bool(ts[0][0])          # the first term is a negative product
+        if flip:
+            ts = [(None, -b) if neg is None else (not neg, b) for neg, b in ts]
+        fn = "cos" if isinstance(e, sym.cos) else "sin"
+        return (flip and fn == "sin"), "%s(%s)" % (fn, self.add_text(ts))
+
     def atom(self, e):
-        if isinstance(e, se.Add):
+        if isinstance(e, sym.Add):
             return "(" + self(e) + ")"
         if e.is_Number and float(e) < 0:
             return "(" + fnum(float(e)) + ")"
@@ -118,12 +138,16 @@ class Printer:
         """(negative?, text) of a product; (None, value) for a number."""
         if e.is_Number:
             return (None, float(e))
-        if isinstance(e, se.Mul):
+        if isinstance(e, sym.Mul):
             coef = 1.0
             facs = []
             for a in e.args:
                 if a.is_Number:
                     coef *= float(a)
+                elif isinstance(a, (sym.cos, sym.sin)):
+                    neg, txt = self.trig(a)
+                    coef = -coef if neg else coef
+                    facs.append(txt)
                 else:
                     facs.append(self.atom(a))
             facs.sort()
@@ -133,6 +157,8 @@ class Printer:
             if c != 1.0:
                 body = fnum(c) + "*" + body
             return (neg, body)
+        if isinstance(e, (sym.cos, sym.sin)):
+            return self.trig(e)
         return (False, self.atom(e))
 
 
@@ -238,7 +264,7 @@ class Emitter:
     # -- per-frame outputs
     def frame_T(self, fi):
         _, _, _, R, pt, _ = self.m.frames[fi]
-        z, o = se.Integer(0), se.Integer(1)
+        z, o = sym.Integer(0), sym.Integer(1)
         return [R[0][0], R[0][1], R[0][2], pt[0], R[1][0], R[1][1], R[1][2], pt[1],
                 R[2][0], R[2][1], R[2][2], pt[2], z, z, z, o]
 
@@ -250,6 +276,11 @@ class Emitter:
         return [x for row in J for x in row]
 
     def emit(self, progress=True):
+        """(C source, header) text."""
+        with sym.building():
+            return self._emit(progress)
+
+    def _emit(self, progress):
         m = self.m
         N = self.name
         n = m.n

@@ -23,10 +23,10 @@ and constants still fold through (g of a planar arm is the constant 0), and
 c_k^2 + s_k^2 is folded to 1 inside small sums. Per emitted function, only
 the temporaries its outputs need are kept.
 """
-import symengine as se
+from . import symbolic as sym
 
-ZERO = se.Integer(0)
-ONE = se.Integer(1)
+ZERO = sym.Integer(0)
+ONE = sym.Integer(1)
 
 
 def num(v):
@@ -37,8 +37,8 @@ def num(v):
     if v == 1.0:
         return ONE
     if v == -1.0:
-        return se.Integer(-1)
-    return se.RealDouble(v)
+        return sym.Integer(-1)
+    return sym.Float(v)
 
 
 def snapf(x, tol=1e-14):
@@ -64,17 +64,17 @@ class Program:
         self.trig = {}          # s_k symbol -> c_k symbol
 
     def let(self, e):
-        if self.trig and isinstance(e, se.Add):
+        if self.trig and isinstance(e, sym.Add):
             e = self.pythagoras(e)
         if e.is_Number:
             return num(float(e))
         if e.is_Symbol:
             return e
-        if isinstance(e, se.Mul) and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol:
+        if isinstance(e, sym.Mul) and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol:
             return e
         s = self.memo.get(e)
         if s is None:
-            s = se.Symbol("t%d" % len(self.defs))
+            s = sym.Symbol("t%d" % len(self.defs))
             self.index[s] = len(self.defs)
             self.defs.append((s, e))
             self.memo[e] = s
@@ -85,20 +85,20 @@ class Program:
         cancels terms (c^2 + s^2 = 1 is invisible to plain term collection)."""
         subs = {}
         for a in e.args:
-            for f in (a.args if isinstance(a, se.Mul) else (a,)):
-                if isinstance(f, se.Pow) and f.args[1] == 2 and f.args[0] in self.trig:
+            for f in (a.args if isinstance(a, sym.Mul) else (a,)):
+                if isinstance(f, sym.Pow) and f.args[1] == 2 and f.args[0] in self.trig:
                     c = self.trig[f.args[0]]
                     subs[f] = 1 - c * c
         if not subs:
             return e
-        e2 = se.expand(e.subs(subs))
+        e2 = sym.expand(e.subs(subs))
         return e2 if len(e2.args) < len(e.args) or e2.is_Number or e2.is_Symbol else e
 
     def named(self, name, e):
         """A temporary with a fixed name (trig inputs), never inlined."""
         s = self.memo.get(e)
         if s is None:
-            s = se.Symbol(name)
+            s = sym.Symbol(name)
             self.index[s] = len(self.defs)
             self.defs.append((s, e))
             self.memo[e] = s
@@ -172,14 +172,18 @@ class Model:
     """All symbolic quantities of one arm, as expressions over a shared Program."""
 
     def __init__(self, arm, with_derivs=True):
+        with sym.building():
+            self._build(arm, with_derivs)
+
+    def _build(self, arm, with_derivs):
         from .mjcf import quat2mat
         self.arm = arm
         p = self.p = Program()
         V = self.V = VOps(p)
         n = self.n = arm.ndof
-        self.q = [se.Symbol("q_%d" % i) for i in range(n)]
-        self.dq = [se.Symbol("dq_%d" % i) for i in range(n)]
-        self.off = [se.Symbol("o_%d" % i) for i in range(3)]
+        self.q = [sym.Symbol("q_%d" % i) for i in range(n)]
+        self.dq = [sym.Symbol("dq_%d" % i) for i in range(n)]
+        self.off = [sym.Symbol("o_%d" % i) for i in range(3)]
 
         # ---- forward kinematics, MuJoCo's mj_kinematics order
         R = nmat([[1, 0, 0], [0, 1, 0], [0, 0, 1]])
@@ -197,8 +201,8 @@ class Model:
                 a = V.add(V.mv(R, nvec(j.pos)), pw)
                 if j.kind == "hinge":
                     ang = self.q[k] - num(j.ref)
-                    c = p.named("c%d" % k, se.cos(ang))
-                    s = p.named("s%d" % k, se.sin(ang))
+                    c = p.named("c%d" % k, sym.cos(ang))
+                    s = p.named("s%d" % k, sym.sin(ang))
                     p.trig[s] = c
                     R = V.mm(R, _rot(j.axis, c, s))
                     pw = V.sub(a, V.mv(R, nvec(j.pos)))
@@ -324,8 +328,8 @@ class Model:
             Cs = cst(Ck)
             ts = nvec(tk.tolist())
             if jt.kind == "hinge":
-                c = p.named("c%d" % k, se.cos(self.q[k] - num(jt.ref)))
-                sn = p.named("s%d" % k, se.sin(self.q[k] - num(jt.ref)))
+                c = p.named("c%d" % k, sym.cos(self.q[k] - num(jt.ref)))
+                sn = p.named("s%d" % k, sym.sin(self.q[k] - num(jt.ref)))
                 P.append(V.mm(Cs, _rot(jt.axis, c, sn)))
                 r.append(ts)
             else:

@@ -19,6 +19,10 @@ sys.path.insert(0, str(HERE))
 
 import cgcases  # noqa: E402
 
+# The suite runs on SymPy, the engine of record (issue 8), whatever the caller's
+# ARMCTL_SYMBOLIC says; ARMCTL_TEST_SYMBOLIC picks another engine for a run.
+os.environ["ARMCTL_SYMBOLIC"] = os.environ.get("ARMCTL_TEST_SYMBOLIC", "sympy")
+
 
 @pytest.fixture(scope="session", autouse=True)
 def _armctl_cache(tmp_path_factory):

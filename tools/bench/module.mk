@@ -28,10 +28,13 @@ bench-arms: $(BENCH_ARM_BINS)
 # run once each into a scratch directory (never the make-managed $(ARMS_DIR)).
 # seconds = `python -m codegen` wall time (what the issue's limits are about);
 # cc_O2_seconds = compiling the generated C afterwards, for information.
+# engine = the symbolic engine that ran (ARMCTL_SYMBOLIC, default sympy, the
+# engine of record; the issue's target is <= 10 s an arm on it).
 bench-codegen:
 	@mkdir -p $(BENCH_DIR)/gen
 	@$(PY) tests/codegen/randarm.py 6 > $(BENCH_DIR)/gen/randarm8.xml
-	@total=0; for m in $(addprefix sim/models/,$(addsuffix .xml,$(BENCH_ARM_NAMES))) $(BENCH_DIR)/gen/randarm8.xml; do \
+	@eng=$$($(PY) -c 'from codegen import symbolic; print(symbolic.NAME)') || exit 1; \
+	total=0; for m in $(addprefix sim/models/,$(addsuffix .xml,$(ARM_NAMES))) $(BENCH_DIR)/gen/randarm8.xml; do \
 	  a=$$(basename $$m .xml); rm -rf $(BENCH_DIR)/gen/$$a; \
 	  t0=$$(date +%s%N); \
 	  $(PY) -m codegen $$m --name $$a --out $(BENCH_DIR)/gen/$$a --quiet || exit 1; \
@@ -39,8 +42,8 @@ bench-codegen:
 	  $(CC) $(CFLAGS) -I$(BENCH_DIR)/gen/$$a -c $(BENCH_DIR)/gen/$$a/$$a.c -o $(BENCH_DIR)/gen/$$a/$$a.o || exit 1; \
 	  t2=$$(date +%s%N); \
 	  case $$a in randarm*) ;; *) total=$$((total + us));; esac; \
-	  echo "bench: codegen_$$a median_us=$$us p99_us=$$us runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$us/1e6}") cc_O2_seconds=$$(awk "BEGIN{printf \"%.2f\", ($$t2-$$t1)/1e9}") c_bytes=$$(wc -c < $(BENCH_DIR)/gen/$$a/$$a.c)"; \
+	  echo "bench: codegen_$$a median_us=$$us p99_us=$$us runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$us/1e6}") engine=$$eng target_seconds=10 cc_O2_seconds=$$(awk "BEGIN{printf \"%.2f\", ($$t2-$$t1)/1e9}") c_bytes=$$(wc -c < $(BENCH_DIR)/gen/$$a/$$a.c)"; \
 	done; \
-	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") target_seconds=60"
+	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") engine=$$eng target_seconds=60"
 
 BENCH_RUNS += bench-arms bench-codegen
