@@ -10,7 +10,7 @@ import argparse
 import pathlib
 import sys
 
-from . import sources
+from . import sources, urdf
 
 
 def render(model, out_name, ee=None):
@@ -20,7 +20,6 @@ def render(model, out_name, ee=None):
     if ee is not None:
         if suffix != ".urdf":
             raise sources.ModelError("%s: --ee is only supported for URDF files" % model)
-        from . import urdf
         text = urdf.to_mjcf(model, ee=ee)
     else:
         text = sources.to_mjcf(model)

@@ -25,6 +25,7 @@ import tomllib
 import numpy as np
 
 from . import mjcf_writer as W
+from .rotations import quat_from_mat, rx as _rx, rz as _rz
 from .errors import ModelError, check_name, read_text
 
 _TOP_KEYS = {"name", "convention", "gravity", "rest", "base", "ee", "link"}
@@ -32,16 +33,6 @@ _LINK_KEYS = {"name", "joint", "type", "a", "alpha", "d", "theta", "limits", "ef
               "velocity", "mass", "com", "inertia", "damping", "armature"}
 _LINK_REQUIRED = ("a", "alpha", "d", "theta", "mass", "com", "inertia")
 _POSE_KEYS = {"pos", "quat"}
-
-
-def _rx(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def _rz(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
 
 
 class _Ctx:
@@ -210,7 +201,7 @@ def to_model(path):
         if np.linalg.norm(prev_origin_local) > 1e-9:
             geoms.append(W.Geom(type="capsule", size=(0.02,),
                                 fromto=list(prev_origin_local) + [0.0, 0.0, 0.0]))
-        b = W.Body(name=L["name"], pos=T0[:3, 3], quat=W.quat_from_mat(T0[:3, :3]),
+        b = W.Body(name=L["name"], pos=T0[:3, 3], quat=quat_from_mat(T0[:3, :3]),
                    joints=[j], inertial=W.Inertial(L["mass"], L["com"], L["inertia"]),
                    geoms=geoms,
                    comment="DH row %d (%s): a=%s alpha=%s d=%s theta=%s %s"

@@ -6,7 +6,9 @@ state: every temporary is a `const double` local. Constants are printed with
 %.17g. Each function computes only the temporaries its outputs need; T/J/dJ
 dispatch on the frame id with one `if (frame == k)` block per frame.
 """
+import collections
 import math
+import re
 import sys
 import textwrap
 import time
@@ -243,8 +245,6 @@ class Emitter:
 
     def void_unused(self, L):
         """Add `(void)x;` after temporaries no other line of the function reads."""
-        import collections
-        import re
         cnt = collections.Counter(re.findall(r"\b[tcsd]\d+\b", "\n".join(L)))
         out = []
         for line in L:

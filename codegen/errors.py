@@ -6,6 +6,7 @@ Every source (MJCF, URDF, DH) reads its file with `read_text` and checks its
 names with `check_name`, so a bad byte or a hostile name ends the same way
 whatever the format.
 """
+import math
 import pathlib
 import re
 
@@ -47,3 +48,22 @@ def read_text(path):
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise ModelError("%s: not UTF-8 text (byte 0x%02x at offset %d)" % (path, data[e.start], e.start)) from None
+
+
+def floats(text, n=None):
+    """The whitespace-separated numbers of `text`, each finite: (values, None), or (None, why)
+    naming the first problem ("expected 3 numbers, got '1 2'", "malformed number '0.1x'",
+    "number 'nan' is not finite"). The MJCF and URDF readers put their element in front."""
+    parts = text.split()
+    if n is not None and len(parts) != n:
+        return None, "expected %d numbers, got %r" % (n, text)
+    out = []
+    for p in parts:
+        try:
+            x = float(p)
+        except ValueError:
+            return None, "malformed number %r" % p
+        if not math.isfinite(x):
+            return None, "number %r is not finite" % p
+        out.append(x)
+    return tuple(out), None

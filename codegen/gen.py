@@ -23,7 +23,11 @@ and constants still fold through (g of a planar arm is the constant 0), and
 c_k^2 + s_k^2 is folded to 1 inside small sums. Per emitted function, only
 the temporaries its outputs need are kept.
 """
+import numpy as np
+
 from . import symbolic as sym
+from .errors import ModelError
+from .rotations import quat2mat
 
 ZERO = sym.Integer(0)
 ONE = sym.Integer(1)
@@ -176,7 +180,6 @@ class Model:
             self._build(arm, with_derivs)
 
     def _build(self, arm, with_derivs):
-        from .mjcf import quat2mat
         self.arm = arm
         p = self.p = Program()
         V = self.V = VOps(p)
@@ -239,7 +242,6 @@ class Model:
         names = [f[0] for f in self.frames]
         if len(set(names)) != len(names):
             dup = sorted({x for x in names if names.count(x) > 1})
-            from .errors import ModelError
             raise ModelError(f"{arm.source}: frame names collide: {', '.join(dup)} "
                              "(bodies and sites share one namespace in armctl; rename one)")
         self.ee_frame = names.index(arm.ee_site)
@@ -300,8 +302,6 @@ class Model:
         (origin at its anchor, axis constant: S = (axis, 0) hinge, (0, axis) slide).
         Between links only constant rotations/offsets and the joint's own motion
         appear, and every inertia is a numeric constant, so much folds away."""
-        import numpy as np
-        from .mjcf import quat2mat
         V, p, arm, n = self.V, self.p, self.arm, self.n
         # numeric FK at the reference pose: link frames Q, o and body frames Rb, pb
         R = np.eye(3)

@@ -19,112 +19,8 @@ import re
 import xml.etree.ElementTree as ET
 
 from .ir import Arm, Body, Inertial, Joint, Site
-from .errors import MAX_DEPTH, ModelError, check_name
-
-# ---------------------------------------------------------------- small maths
-
-
-def qmul(a, b):
-    """Hamilton product a (x) b, [w x y z]."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)
-
-
-def qnorm(q):
-    n = math.sqrt(sum(x * x for x in q))
-    return tuple(x / n for x in q)
-
-
-def quat2mat(q):
-    """Row-major 3x3 rotation of a unit quaternion (as mju_quat2Mat)."""
-    w, x, y, z = q
-    return [[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z]]
-
-
-def mat2quat(R):
-    """Unit quaternion of a rotation matrix (as mju_mat2Quat)."""
-    tr = R[0][0] + R[1][1] + R[2][2]
-    if tr > 0:
-        w = 0.5 * math.sqrt(1 + tr)
-        q = (w, (R[2][1] - R[1][2]) / (4 * w), (R[0][2] - R[2][0]) / (4 * w), (R[1][0] - R[0][1]) / (4 * w))
-    elif R[0][0] > R[1][1] and R[0][0] > R[2][2]:
-        x = 0.5 * math.sqrt(1 + R[0][0] - R[1][1] - R[2][2])
-        q = ((R[2][1] - R[1][2]) / (4 * x), x, (R[0][1] + R[1][0]) / (4 * x), (R[0][2] + R[2][0]) / (4 * x))
-    elif R[1][1] > R[2][2]:
-        y = 0.5 * math.sqrt(1 - R[0][0] + R[1][1] - R[2][2])
-        q = ((R[0][2] - R[2][0]) / (4 * y), (R[0][1] + R[1][0]) / (4 * y), y, (R[1][2] + R[2][1]) / (4 * y))
-    else:
-        z = 0.5 * math.sqrt(1 - R[0][0] - R[1][1] + R[2][2])
-        q = ((R[1][0] - R[0][1]) / (4 * z), (R[0][2] + R[2][0]) / (4 * z), (R[1][2] + R[2][1]) / (4 * z), z)
-    return qnorm(q)
-
-
-def matmul(A, B):
-    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-
-def transpose(A):
-    return [[A[j][i] for j in range(3)] for i in range(3)]
-
-
-def matvec(A, v):
-    return tuple(sum(A[i][k] * v[k] for k in range(3)) for i in range(3))
-
-
-def vadd(a, b):
-    return tuple(x + y for x, y in zip(a, b))
-
-
-def eig3(mat):
-    """MuJoCo 2.2's mju_eig3: Jacobi rotations accumulated in a quaternion,
-    eigenvalues sorted decreasing. Returns (eigval[3], quat) so that
-    mat = R(quat) diag(eigval) R(quat)^T."""
-    eps = 1e-12
-    quat = (1.0, 0.0, 0.0, 0.0)
-    ev = [0.0, 0.0, 0.0]
-    for _ in range(500):
-        V = quat2mat(quat)
-        D = matmul(matmul(transpose(V), mat), V)
-        ev = [D[0][0], D[1][1], D[2][2]]
-        d = [D[0][0], D[0][1], D[0][2], D[1][0], D[1][1], D[1][2], D[2][0], D[2][1], D[2][2]]
-        if abs(d[1]) > abs(d[2]) and abs(d[1]) > abs(d[5]):
-            rk, ck, rotk = 0, 1, 2
-        elif abs(d[2]) > abs(d[5]):
-            rk, ck, rotk = 0, 2, 1
-        else:
-            rk, ck, rotk = 1, 2, 0
-        off = d[3 * rk + ck]
-        if abs(off) < eps:
-            break
-        tau = (d[4 * ck] - d[4 * rk]) / (2 * off)
-        if tau >= 0:
-            t = 1.0 / (tau + math.sqrt(1 + tau * tau))
-        else:
-            t = -1.0 / (-tau + math.sqrt(1 + tau * tau))
-        c = 1.0 / math.sqrt(1 + t * t)
-        if c > 1.0 - eps:
-            break
-        tmp = [0.0, 0.0, 0.0, 0.0]
-        tmp[rotk + 1] = -math.sqrt(0.5 - 0.5 * c) if tau >= 0 else math.sqrt(0.5 - 0.5 * c)
-        if rotk == 1:
-            tmp[rotk + 1] = -tmp[rotk + 1]
-        tmp[0] = math.sqrt(1.0 - tmp[rotk + 1] ** 2)
-        quat = qnorm(qmul(quat, qnorm(tmp)))
-    for j in range(3):
-        j1 = j % 2
-        if ev[j1] < ev[j1 + 1]:
-            ev[j1], ev[j1 + 1] = ev[j1 + 1], ev[j1]
-            tmp = [0.707106781186548, 0.0, 0.0, 0.0]
-            tmp[(j1 + 2) % 3 + 1] = tmp[0]
-            quat = qnorm(qmul(quat, tmp))
-    return ev, quat
-
+from .rotations import eig3, mat2quat, matmul, matvec, qmul, qnorm, quat2mat, transpose, vadd
+from .errors import MAX_DEPTH, ModelError, check_name, floats
 
 # ---------------------------------------------------------------- the reader
 
@@ -201,14 +97,9 @@ class _Reader:
         raise ModelError(f"{self.source}: {self.where(el)}: {msg}")
 
     def floats(self, el, key, n, attrs):
-        try:
-            v = tuple(float(x) for x in attrs[key].split())
-        except ValueError:
-            self.fail(el, f"attribute {key}=\"{attrs[key]}\" is not a list of numbers")
-        if n is not None and len(v) != n:
-            self.fail(el, f"attribute {key}=\"{attrs[key]}\" needs {n} numbers")
-        if not all(math.isfinite(x) for x in v):
-            self.fail(el, f"attribute {key}=\"{attrs[key]}\" is not finite")
+        v, why = floats(attrs[key], n)
+        if why:
+            self.fail(el, f"attribute {key}=\"{attrs[key]}\": {why}")
         return v
 
     def num(self, el, key, attrs, default):

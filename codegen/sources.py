@@ -12,6 +12,7 @@ Every problem is a ModelError whose message names the file and the element.
 """
 import pathlib
 
+from . import dh, urdf
 from .errors import ModelError, read_text
 
 
@@ -33,13 +34,11 @@ def to_mjcf(path, ee="EE"):
     if suffix == ".xml":
         return read_text(path)
     if suffix == ".urdf":
-        from . import urdf
         return urdf.to_mjcf(path, None if ee == "EE" else ee)
     if suffix == ".toml":
         if ee != "EE":
             raise ModelError(f"{path}: a DH table has one end effector (its [ee] offset); "
                              f"ee '{ee}' cannot be chosen")
-        from . import dh
         return dh.to_mjcf(path)
     raise ModelError(f"{path}: unsupported model file type '{path.suffix}' "
                      "(expected .xml (MJCF), .urdf or .dh.toml)")

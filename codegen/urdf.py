@@ -16,19 +16,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from . import mjcf_writer as W
-from .errors import MAX_DEPTH, ModelError, check_name, read_text
+from .rotations import quat_from_mat, rpy_matrix
+from .errors import MAX_DEPTH, ModelError, check_name, floats, read_text
 
 EE_NAMES = ("EE", "ee_link", "tool0")   # first existing link wins, else the deepest leaf
-
-
-def rpy_matrix(rpy):
-    """URDF fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    Rx = np.array([[1.0, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    Ry = np.array([[cp, 0, sp], [0, 1.0, 0], [-sp, 0, cp]])
-    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1.0]])
-    return Rz @ Ry @ Rx
 
 
 class _Ctx:
@@ -47,19 +38,10 @@ class _Ctx:
         return v
 
     def floats(self, text, n, where):
-        parts = text.split()
-        if len(parts) != n:
-            raise self.err(where, "expected %d numbers, got %r" % (n, text))
-        out = []
-        for s in parts:
-            try:
-                x = float(s)
-            except ValueError:
-                raise self.err(where, "malformed number %r" % s) from None
-            if not math.isfinite(x):
-                raise self.err(where, "number %r is not finite" % s)
-            out.append(x)
-        return out
+        v, why = floats(text, n)
+        if why:
+            raise self.err(where, why)
+        return list(v)
 
     def float_attr(self, el, name, where, default=None, required=False):
         v = self.attr(el, name, where, required=required)
@@ -133,7 +115,7 @@ def _visual_geoms(cx, link_el, lname):
             gtype = "sphere"
         else:
             continue   # meshes (and anything else) are not converted
-        geoms.append(W.Geom(type=gtype, size=size, pos=pos, quat=W.quat_from_mat(R)))
+        geoms.append(W.Geom(type=gtype, size=size, pos=pos, quat=quat_from_mat(R)))
     return geoms
 
 
@@ -316,9 +298,9 @@ def to_model(path, ee=None):
         ln = j["child"]
         pos, R = cx.origin(j["el"], "joint '%s'" % jn)
         if ln == "EE":
-            return W.Site("EE", pos, W.quat_from_mat(R))
+            return W.Site("EE", pos, quat_from_mat(R))
         jt = _joint(cx, jn, j)
-        body = W.Body(name=ln, pos=pos, quat=W.quat_from_mat(R),
+        body = W.Body(name=ln, pos=pos, quat=quat_from_mat(R),
                       joints=[jt] if jt is not None else [],
                       inertial=_inertial(cx, links[ln], ln),
                       geoms=_visual_geoms(cx, links[ln], ln),
