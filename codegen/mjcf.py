@@ -17,6 +17,8 @@ compiler; it refuses what it does not understand rather than guessing.
 import math
 import re
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from typing import List, Optional
 
 from .ir import Arm, Body, Inertial, Joint, Site
 from .rotations import eig3, mat2quat, matmul, matvec, qmul, qnorm, quat2mat, transpose, vadd
@@ -236,271 +238,290 @@ def _is_true(v, has_range, autolimits):
     return autolimits and has_range
 
 
-def parse(text, source, ee="EE", name=None):
-    """Parse MJCF `text` (read from `source`) into an ir.Arm ending at site `ee`."""
-    r = _Reader(text, source)
-    src = r.source
-    world = r.root.find("worldbody")
-    if world is None:
-        raise ModelError(f"{src}: no <worldbody>")
+@dataclass
+class _Node:
+    """One body of the MJCF tree (id 0 = the worldbody), in MuJoCo's preorder."""
+    el: ET.Element
+    id: int
+    parent: Optional[int]
+    cls: str                   # the default class its own children take (childclass applied)
+    children: List[int] = field(default_factory=list)
+    joints: List[tuple] = field(default_factory=list)   # (element, attributes, type, qpos address)
+    sites: List[tuple] = field(default_factory=list)    # (element, attributes)
 
-    # Pass 1: the body tree in MuJoCo's order (preorder), joints with qpos addresses.
-    nodes = []        # dicts: el, cls, parent (index), id, children, joints [(el, attrs, type, qadr)], sites
+    @property
+    def name(self):
+        return self.el.get("name") or f"body{self.id}"
 
-    qadr = [0]
 
-    def walk(el, cls, parent, depth=0):
-        nid = len(nodes)
+_NQ = {"hinge": 1, "slide": 1, "ball": 4, "free": 7}
+
+
+def _tree(r, world):
+    """Pass 1: every body in MuJoCo's preorder with its joints (qpos addresses) and sites,
+    iteratively (a deep file must not exhaust Python's stack). Returns (nodes, nq)."""
+    for ch in world.iter():
+        r.check_attrs(ch)
+        r.check_names(ch)
+    nodes, nq = [], 0
+    stack = [(world, "main", None, 0)]
+    while stack:
+        el, cls, parent, depth = stack.pop()
         if depth > MAX_DEPTH:
             r.fail(el, f"bodies nested more than {MAX_DEPTH} deep (codegen's limit)")
-        for ch in el.iter():
-            if ch.tag != "body" or ch is el:
-                r.check_attrs(ch)
-                r.check_names(ch)
-        r.check_attrs(el) if el.tag == "body" else None
-        node = {"el": el, "cls": cls, "parent": parent, "id": nid, "children": [], "joints": [],
-                "sites": []}
-        nodes.append(node)
         inner = el.get("childclass", cls) if el.tag == "body" else cls
         if inner is not None and inner not in r.classes:
             r.fail(el, f"unknown childclass \"{inner}\"")
+        n = _Node(el, len(nodes), parent, inner)
+        nodes.append(n)
+        if parent is not None:
+            nodes[parent].children.append(n.id)
         for ch in el:
-            if ch.tag == "joint" or ch.tag == "freejoint":
+            if ch.tag in ("joint", "freejoint"):
                 a = r.attrs(ch, inner) if ch.tag == "joint" else dict(ch.attrib)
                 jt = "free" if ch.tag == "freejoint" else a.get("type", "hinge")
-                if jt not in ("hinge", "slide", "ball", "free"):
+                if jt not in _NQ:
                     r.fail(ch, f"unknown joint type \"{jt}\"")
-                node["joints"].append((ch, a, jt, qadr[0]))
-                qadr[0] += {"hinge": 1, "slide": 1, "ball": 4, "free": 7}[jt]
+                n.joints.append((ch, a, jt, nq))
+                nq += _NQ[jt]
             elif ch.tag == "site":
-                node["sites"].append((ch, r.attrs(ch, inner)))
-        for ch in el.findall("body"):
-            node["children"].append(walk(ch, inner, nid, depth + 1))
-        return nid
+                n.sites.append((ch, r.attrs(ch, inner)))
+        stack.extend((ch, inner, n.id, depth + 1) for ch in reversed(el.findall("body")))
+    return nodes, nq
 
-    walk(world, "main", None)
-    nq = qadr[0]
 
-    # EE site and the chain.
+def _chain(nodes, ee, src):
+    """Pass 2: body ids from the world to the body carrying site `ee` (world excluded)."""
     ee_node = None
     for n in nodes:
-        for el, a in n["sites"]:
+        for el, a in n.sites:
             if a.get("name") == ee:
                 ee_node = n
     if ee_node is None:
         raise ModelError(f"{src}: no <site name=\"{ee}\"> (the end effector; choose another with --ee)")
-    if ee_node["id"] == 0:
+    if ee_node.id == 0:
         raise ModelError(f"{src}: <site name=\"{ee}\"> is on the worldbody; the EE must be on a moving body")
-    chain_ids = []
-    i = ee_node["id"]
+    ids = []
+    i = ee_node.id
     while i != 0:
-        chain_ids.append(i)
-        i = nodes[i]["parent"]
-    chain_ids.reverse()
-    chain_set = set(chain_ids)
+        ids.append(i)
+        i = nodes[i].parent
+    return ids[::-1]
 
-    def body_name(n):
-        return n["el"].get("name") or f"body{n['id']}"
 
-    def check_children(n):
-        for ch in n["el"]:
-            if ch.tag not in _BODY_CHILDREN:
-                r.fail(ch, f"element <{ch.tag}> inside body \"{body_name(n)}\" is not supported")
-
-    def triangle(iel, d):
-        if d[0] + d[1] < d[2] or d[0] + d[2] < d[1] or d[1] + d[2] < d[0]:
-            r.fail(iel, f"inertia {d[0]:g} {d[1]:g} {d[2]:g} violates the triangle inequality A + B >= C "
-                   "(MuJoCo 2.2 rejects it)")
-        if min(d) < 0:
-            r.fail(iel, "negative inertia")
-
-    def inertial_of(n, moving):
-        """(Inertial or None, full tensor about COM in body frame) of one body's own inertia."""
-        el = n["el"]
-        iel = el.find("inertial")
-        has_geom = el.find("geom") is not None
-        if r.inertiafromgeom == "true" and moving:
-            r.fail(el, "compiler inertiafromgeom=\"true\" makes MuJoCo compute the mass of body "
-                   f"\"{body_name(n)}\" from its geoms; give every moving body an <inertial> and "
-                   "set inertiafromgeom=\"auto\" or \"false\"")
-        if iel is None:
-            if has_geom and r.inertiafromgeom != "false":
-                if moving:
-                    r.fail(el, f"body \"{body_name(n)}\" has no <inertial>, so MuJoCo would infer its mass "
-                           "from its geoms, which codegen does not do; add an <inertial> (or set "
-                           "<compiler inertiafromgeom=\"false\">)")
-                return None, None
-            return Inertial(0.0, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), [[0.0] * 3 for _ in range(3)]
-        a = dict(iel.attrib)
-        if "pos" not in a:
-            r.fail(iel, "needs pos")
-        if "mass" not in a:
-            r.fail(iel, "needs mass")
-        pos = r.floats(iel, "pos", 3, a)
-        mass = r.num(iel, "mass", a, 0.0)
-        if mass < 0:
-            r.fail(iel, "negative mass")
-        q = r.orientation(iel, a)
-        if "fullinertia" in a:
-            if "diaginertia" in a:
-                r.fail(iel, "has both diaginertia and fullinertia")
-            if any(k in a for k in _ORIENT):
-                r.fail(iel, "fullinertia with an orientation (quat/euler/...) is rejected by MuJoCo 2.2; "
-                       "give the tensor in body coordinates")
-            f = r.floats(iel, "fullinertia", 6, a)
-            full = [[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]]
-            ev, eq = eig3(full)
-            if ev[2] <= 0:
-                r.fail(iel, "fullinertia is not positive definite")
-            triangle(iel, ev)
-            # Dynamics use the tensor MuJoCo itself integrates: its principal
-            # moments in its principal frame. mju_eig3 stops once a Jacobi rotation
-            # is below ~1.4e-6 rad, so this differs from `full` by up to ~1e-7
-            # relative; matching the simulator is what keeps sim and control equal.
-            iq = qnorm(qmul(q, eq))
-            Rq = quat2mat(iq)
-            D = [[ev[0], 0, 0], [0, ev[1], 0], [0, 0, ev[2]]]
-            tensor = matmul(matmul(Rq, D), transpose(Rq))
-            return Inertial(mass, pos, iq, tuple(ev)), tensor
-        if "diaginertia" not in a:
-            r.fail(iel, "needs diaginertia or fullinertia")
-        dg = r.floats(iel, "diaginertia", 3, a)
-        triangle(iel, dg)
-        Rq = quat2mat(q)
-        D = [[dg[0], 0, 0], [0, dg[1], 0], [0, 0, dg[2]]]
-        return Inertial(mass, pos, q, dg), matmul(matmul(Rq, D), transpose(Rq))
-
-    # Joint-name lookup for actuators / tendons / equalities.
-    jname_to_node = {}
-    for n in nodes:
-        for el, a, jt, qa in n["joints"]:
-            if a.get("name"):
-                jname_to_node[a["name"]] = n["id"]
-
-    # Actuator limits per chain joint name.
+def _torque_limits(r, nodes):
+    """Pass 3: {joint name: symmetric torque limit} summed over the actuators on each joint."""
+    jnames = {a["name"] for n in nodes for _, a, _, _ in n.joints if a.get("name")}
     tau = {}
     act = r.root.find("actuator")
-    if act is not None:
-        for el in act:
-            if el.tag not in _ACTUATOR_TAGS:
-                continue
-            a = r.attrs(el, "main")
-            jn = a.get("joint") or a.get("jointinparent")
-            if jn is None:
-                continue
-            if jn not in jname_to_node:
-                r.fail(el, f"actuator on unknown joint \"{jn}\"")
-            lim = float("inf")
-            if "forcerange" in a and _is_true(a.get("forcelimited"), True, r.autolimits):
-                fr = r.floats(el, "forcerange", 2, a)
-                lim = max(abs(fr[0]), abs(fr[1]))
-            # force = gain * gear * ctrl bounds the torque only for a fixed gain without bias
-            # (motor; general with its default gaintype/biastype); position, velocity, ... servos
-            # add a state-dependent bias, so only their forcerange bounds them.
-            affine = el.tag == "general" and (a.get("gaintype", "fixed") != "fixed" or
-                                              a.get("biastype", "none") != "none")
-            if el.tag in ("motor", "general") and not affine and "ctrlrange" in a and \
-                    _is_true(a.get("ctrllimited"), True, r.autolimits):
-                cr = r.floats(el, "ctrlrange", 2, a)
-                gear = r.num(el, "gear", a, 1.0)
-                gain = r.num(el, "gainprm", a, 1.0) if el.tag == "general" else 1.0
-                lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear) * abs(gain))
-            tau[jn] = tau.get(jn, 0.0) + lim
+    for el in (act if act is not None else []):
+        if el.tag not in _ACTUATOR_TAGS:
+            continue
+        a = r.attrs(el, "main")
+        jn = a.get("joint") or a.get("jointinparent")
+        if jn is None:
+            continue
+        if jn not in jnames:
+            r.fail(el, f"actuator on unknown joint \"{jn}\"")
+        lim = float("inf")
+        if "forcerange" in a and _is_true(a.get("forcelimited"), True, r.autolimits):
+            fr = r.floats(el, "forcerange", 2, a)
+            lim = max(abs(fr[0]), abs(fr[1]))
+        # force = gain * gear * ctrl bounds the torque only for a fixed gain without bias
+        # (motor; general with its default gaintype/biastype); position, velocity, ... servos
+        # add a state-dependent bias, so only their forcerange bounds them.
+        affine = el.tag == "general" and (a.get("gaintype", "fixed") != "fixed" or
+                                          a.get("biastype", "none") != "none")
+        if el.tag in ("motor", "general") and not affine and "ctrlrange" in a and \
+                _is_true(a.get("ctrllimited"), True, r.autolimits):
+            cr = r.floats(el, "ctrlrange", 2, a)
+            gear = r.num(el, "gear", a, 1.0)
+            gain = r.num(el, "gainprm", a, 1.0) if el.tag == "general" else 1.0
+            lim = min(lim, max(abs(cr[0]), abs(cr[1])) * abs(gear) * abs(gain))
+        tau[jn] = tau.get(jn, 0.0) + lim
+    return tau
 
-    # Pass 2: the chain bodies.
+
+def _check_children(r, n):
+    for ch in n.el:
+        if ch.tag not in _BODY_CHILDREN:
+            r.fail(ch, f"element <{ch.tag}> inside body \"{n.name}\" is not supported")
+
+
+def _triangle(r, iel, d):
+    if d[0] + d[1] < d[2] or d[0] + d[2] < d[1] or d[1] + d[2] < d[0]:
+        r.fail(iel, f"inertia {d[0]:g} {d[1]:g} {d[2]:g} violates the triangle inequality A + B >= C "
+               "(MuJoCo 2.2 rejects it)")
+    if min(d) < 0:
+        r.fail(iel, "negative inertia")
+
+
+def _inertial(r, n, moving):
+    """(Inertial or None, full tensor about COM in body frame) of one body's own inertia."""
+    el = n.el
+    iel = el.find("inertial")
+    has_geom = el.find("geom") is not None
+    if r.inertiafromgeom == "true" and moving:
+        r.fail(el, "compiler inertiafromgeom=\"true\" makes MuJoCo compute the mass of body "
+               f"\"{n.name}\" from its geoms; give every moving body an <inertial> and "
+               "set inertiafromgeom=\"auto\" or \"false\"")
+    if iel is None:
+        if has_geom and r.inertiafromgeom != "false":
+            if moving:
+                r.fail(el, f"body \"{n.name}\" has no <inertial>, so MuJoCo would infer its mass "
+                       "from its geoms, which codegen does not do; add an <inertial> (or set "
+                       "<compiler inertiafromgeom=\"false\">)")
+            return None, None
+        return Inertial(0.0, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), [[0.0] * 3 for _ in range(3)]
+    a = dict(iel.attrib)
+    if "pos" not in a:
+        r.fail(iel, "needs pos")
+    if "mass" not in a:
+        r.fail(iel, "needs mass")
+    pos = r.floats(iel, "pos", 3, a)
+    mass = r.num(iel, "mass", a, 0.0)
+    if mass < 0:
+        r.fail(iel, "negative mass")
+    q = r.orientation(iel, a)
+    if "fullinertia" in a:
+        if "diaginertia" in a:
+            r.fail(iel, "has both diaginertia and fullinertia")
+        if any(k in a for k in _ORIENT):
+            r.fail(iel, "fullinertia with an orientation (quat/euler/...) is rejected by MuJoCo 2.2; "
+                   "give the tensor in body coordinates")
+        f = r.floats(iel, "fullinertia", 6, a)
+        full = [[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]]
+        ev, eq = eig3(full)
+        if ev[2] <= 0:
+            r.fail(iel, "fullinertia is not positive definite")
+        _triangle(r, iel, ev)
+        # Dynamics use the tensor MuJoCo itself integrates: its principal
+        # moments in its principal frame. mju_eig3 stops once a Jacobi rotation
+        # is below ~1.4e-6 rad, so this differs from `full` by up to ~1e-7
+        # relative; matching the simulator is what keeps sim and control equal.
+        iq = qnorm(qmul(q, eq))
+        Rq = quat2mat(iq)
+        D = [[ev[0], 0, 0], [0, ev[1], 0], [0, 0, ev[2]]]
+        tensor = matmul(matmul(Rq, D), transpose(Rq))
+        return Inertial(mass, pos, iq, tuple(ev)), tensor
+    if "diaginertia" not in a:
+        r.fail(iel, "needs diaginertia or fullinertia")
+    dg = r.floats(iel, "diaginertia", 3, a)
+    _triangle(r, iel, dg)
+    Rq = quat2mat(q)
+    D = [[dg[0], 0, 0], [0, dg[1], 0], [0, 0, dg[2]]]
+    return Inertial(mass, pos, q, dg), matmul(matmul(Rq, D), transpose(Rq))
+
+
+def _joints(r, n, tau):
+    """The ir.Joints of chain body n, resolved (units, defaults, limits, actuator torque limit)."""
+    joints = []
+    for jel, ja, jt, qa in n.joints:
+        if jt in ("ball", "free"):
+            r.fail(jel, f"{jt} joint in the arm chain (body \"{n.name}\") is not supported; "
+                   "only hinge and slide joints")
+        jname = ja.get("name") or f"joint{qa}"
+        axis = r.floats(jel, "axis", 3, ja) if "axis" in ja else (0.0, 0.0, 1.0)
+        na = math.sqrt(sum(x * x for x in axis))
+        if na < 1e-10:
+            r.fail(jel, "axis has zero norm")
+        axis = tuple(x / na for x in axis)
+        jpos = r.floats(jel, "pos", 3, ja) if "pos" in ja else (0.0, 0.0, 0.0)
+        ref = r.num(jel, "ref", ja, 0.0)
+        rng = r.floats(jel, "range", 2, ja) if "range" in ja else (0.0, 0.0)
+        if jt == "hinge":
+            ref = r.angle(ref)
+            rng = (r.angle(rng[0]), r.angle(rng[1]))
+        if "range" in ja and ja.get("limited", "auto") == "auto" and not r.autolimits:
+            r.fail(jel, "has range but not limited (MuJoCo 2.2 rejects this too); set limited "
+                   "or <compiler autolimits=\"true\">")
+        limited = _is_true(ja.get("limited"), "range" in ja, r.autolimits)
+        if limited and rng[0] >= rng[1]:
+            r.fail(jel, "limited joint needs range lo < hi")
+        if r.num(jel, "stiffness", ja, 0.0) != 0:
+            r.fail(jel, f"stiffness=\"{ja['stiffness']}\" on a chain joint is not supported "
+                   "(a spring is not part of M, g or C)")
+        joints.append(Joint(jname, jt, axis, jpos, ref, limited, rng,
+                            r.num(jel, "armature", ja, 0.0), r.num(jel, "damping", ja, 0.0),
+                            tau.get(jname, float("inf"))))
+    return joints
+
+
+def _lump(r, nodes, n, chain_set, moving, own):
+    """Pass 4b: chain body n's dynamics with every off-chain subtree below it merged in rigidly
+    at its reference pose. own = (mass, com, tensor) of n itself; returns (mass, com, tensor,
+    names of the lumped bodies in preorder)."""
+    parts = [own]
+    lumped = []
+    I3 = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
+    stack = [(cid, I3, (0.0, 0.0, 0.0)) for cid in reversed(n.children) if cid not in chain_set]
+    while stack:
+        cid, R, t = stack.pop()
+        c = nodes[cid]
+        _check_children(r, c)
+        ca = dict(c.el.attrib)
+        cpos = r.floats(c.el, "pos", 3, ca) if "pos" in ca else (0.0, 0.0, 0.0)
+        R2 = matmul(R, quat2mat(r.orientation(c.el, ca)))
+        t2 = vadd(t, matvec(R, cpos))
+        ci, ct = _inertial(r, c, moving)
+        lumped.append(c.name)
+        if ci is not None and ci.mass > 0:
+            parts.append((ci.mass, vadd(t2, matvec(R2, ci.pos)), matmul(matmul(R2, ct), transpose(R2))))
+        stack.extend((g, R2, t2) for g in reversed(c.children))
+    mass, com, Ic = own
+    if len(parts) > 1:
+        mt = sum(p[0] for p in parts)
+        if mt > 0:
+            ct = tuple(sum(p[0] * p[1][i] for p in parts) / mt for i in range(3))
+            Itot = [[0.0] * 3 for _ in range(3)]
+            for m_, c_, I_ in parts:
+                d = [c_[i] - ct[i] for i in range(3)]
+                dd = sum(x * x for x in d)
+                for i in range(3):
+                    for j in range(3):
+                        Itot[i][j] += I_[i][j] + m_ * ((dd if i == j else 0.0) - d[i] * d[j])
+            mass, com, Ic = mt, ct, Itot
+    return mass, com, Ic, lumped
+
+
+def _sites(r, n):
+    sites = []
+    for sel, sa in n.sites:
+        if not sa.get("name"):
+            continue
+        if "fromto" in sa:
+            r.fail(sel, "site fromto is not supported (give pos and an orientation)")
+        spos = r.floats(sel, "pos", 3, sa) if "pos" in sa else (0.0, 0.0, 0.0)
+        sites.append(Site(sa["name"], spos, r.orientation(sel, sa)))
+    return sites
+
+
+def _bodies(r, nodes, chain_ids, tau):
+    """Pass 4: the ir.Bodies of the chain, world -> EE, with their side branches lumped in."""
+    chain_set = set(chain_ids)
     bodies = []
     moving = False
-    for k, nid in enumerate(chain_ids):
+    for nid in chain_ids:
         n = nodes[nid]
-        el = n["el"]
-        check_children(n)
+        el = n.el
+        _check_children(r, n)
         a = dict(el.attrib)
         if a.get("mocap") == "true":
             r.fail(el, "a mocap body in the arm chain is not supported (its pose is not a function of q)")
         pos = r.floats(el, "pos", 3, a) if "pos" in a else (0.0, 0.0, 0.0)
         quat = r.orientation(el, a)
-        joints = []
-        for jel, ja, jt, qa in n["joints"]:
-            if jt in ("ball", "free"):
-                r.fail(jel, f"{jt} joint in the arm chain (body \"{body_name(n)}\") is not supported; "
-                       "only hinge and slide joints")
-            jname = ja.get("name") or f"joint{qa}"
-            axis = r.floats(jel, "axis", 3, ja) if "axis" in ja else (0.0, 0.0, 1.0)
-            na = math.sqrt(sum(x * x for x in axis))
-            if na < 1e-10:
-                r.fail(jel, "axis has zero norm")
-            axis = tuple(x / na for x in axis)
-            jpos = r.floats(jel, "pos", 3, ja) if "pos" in ja else (0.0, 0.0, 0.0)
-            ref = r.num(jel, "ref", ja, 0.0)
-            rng = r.floats(jel, "range", 2, ja) if "range" in ja else (0.0, 0.0)
-            if jt == "hinge":
-                ref = r.angle(ref)
-                rng = (r.angle(rng[0]), r.angle(rng[1]))
-            if "range" in ja and ja.get("limited", "auto") == "auto" and not r.autolimits:
-                r.fail(jel, "has range but not limited (MuJoCo 2.2 rejects this too); set limited "
-                       "or <compiler autolimits=\"true\">")
-            limited = _is_true(ja.get("limited"), "range" in ja, r.autolimits)
-            if limited and rng[0] >= rng[1]:
-                r.fail(jel, "limited joint needs range lo < hi")
-            for bad in ("stiffness",):
-                if r.num(jel, bad, ja, 0.0) != 0:
-                    r.fail(jel, f"{bad}=\"{ja[bad]}\" on a chain joint is not supported "
-                           "(a spring is not part of M, g or C)")
-            joints.append(Joint(jname, jt, axis, jpos, ref, limited, rng,
-                                r.num(jel, "armature", ja, 0.0), r.num(jel, "damping", ja, 0.0),
-                                tau.get(jname, float("inf"))))
-        if joints:
-            moving = True
-        inert, tensor = inertial_of(n, moving)
-        mass = inert.mass if inert else 0.0
-        com = inert.pos if inert else (0.0, 0.0, 0.0)
-        Ic = tensor if tensor else [[0.0] * 3 for _ in range(3)]
-        # Lump the off-chain subtrees at their reference pose.
-        parts = [(mass, com, Ic)]
-        lumped = []
+        joints = _joints(r, n, tau)
+        moving = moving or bool(joints)
+        inert, tensor = _inertial(r, n, moving)
+        own = (inert.mass if inert else 0.0, inert.pos if inert else (0.0, 0.0, 0.0),
+               tensor if tensor else [[0.0] * 3 for _ in range(3)])
+        mass, com, Ic, lumped = _lump(r, nodes, n, chain_set, moving, own)
+        bodies.append(Body(n.name, nid, pos, quat, joints, inert, mass, com, Ic, _sites(r, n), lumped))
+    return bodies
 
-        def lump(cid, R, t):
-            c = nodes[cid]
-            check_children(c)
-            ca = dict(c["el"].attrib)
-            cpos = r.floats(c["el"], "pos", 3, ca) if "pos" in ca else (0.0, 0.0, 0.0)
-            cR = quat2mat(r.orientation(c["el"], ca))
-            R2 = matmul(R, cR)
-            t2 = vadd(t, matvec(R, cpos))
-            ci, ct = inertial_of(c, moving)
-            lumped.append(body_name(c))
-            if ci is not None and ci.mass > 0:
-                parts.append((ci.mass, vadd(t2, matvec(R2, ci.pos)), matmul(matmul(R2, ct), transpose(R2))))
-            for g in c["children"]:
-                lump(g, R2, t2)
 
-        I3 = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
-        for cid in n["children"]:
-            if cid not in chain_set:
-                lump(cid, I3, (0.0, 0.0, 0.0))
-        if len(parts) > 1:
-            mt = sum(p[0] for p in parts)
-            if mt > 0:
-                ct = tuple(sum(p[0] * p[1][i] for p in parts) / mt for i in range(3))
-                Itot = [[0.0] * 3 for _ in range(3)]
-                for m_, c_, I_ in parts:
-                    d = [c_[i] - ct[i] for i in range(3)]
-                    dd = sum(x * x for x in d)
-                    for i in range(3):
-                        for j in range(3):
-                            Itot[i][j] += I_[i][j] + m_ * ((dd if i == j else 0.0) - d[i] * d[j])
-                mass, com, Ic = mt, ct, Itot
-        sites = []
-        for sel, sa in n["sites"]:
-            if not sa.get("name"):
-                continue
-            if "fromto" in sa:
-                r.fail(sel, "site fromto is not supported (give pos and an orientation)")
-            spos = r.floats(sel, "pos", 3, sa) if "pos" in sa else (0.0, 0.0, 0.0)
-            sites.append(Site(sa["name"], spos, r.orientation(sel, sa)))
-        bodies.append(Body(body_name(n), nid, pos, quat, joints, inert, mass, com, Ic, sites, lumped))
-
-    # Tendons and equality constraints must not touch the chain.
+def _check_constraints(r, bodies):
+    """Pass 5: tendons and equality constraints must not touch the chain."""
     chain_joint_names = {j.name for b in bodies for j in b.joints}
     chain_body_names = {b.name for b in bodies}
     for sec in ("tendon", "equality"):
@@ -516,13 +537,10 @@ def parse(text, source, ee="EE", name=None):
                 if el.get(key) in chain_body_names:
                     r.fail(el, f"<{sec}> element touches chain body \"{el.get(key)}\"; not supported")
 
-    # Rest posture: keyframe "rest" (or "home", or the first), else qpos0 (= ref).
-    joints = [j for b in bodies for j in b.joints]
-    adr = {}
-    for nid in chain_ids:
-        for jel, ja, jt, qa in nodes[nid]["joints"]:
-            adr[id(jel)] = qa
-    jadr = [adr[id(jel)] for nid in chain_ids for jel, ja, jt, qa in nodes[nid]["joints"]]
+
+def _rest(r, nodes, chain_ids, joints, nq):
+    """Pass 6: the rest posture, keyframe "rest" (or "home", or the first), else qpos0 (= ref)."""
+    jadr = [qa for nid in chain_ids for _, _, _, qa in nodes[nid].joints]
     q_rest = [j.ref for j in joints]
     kf = r.root.find("keyframe")
     if kf is not None:
@@ -539,6 +557,23 @@ def parse(text, source, ee="EE", name=None):
             if len(qp) != nq:
                 r.fail(pick, f"qpos has {len(qp)} numbers, the model has nq = {nq}")
             q_rest = [qp[a] for a in jadr]
+    return q_rest
+
+
+def parse(text, source, ee="EE", name=None):
+    """Parse MJCF `text` (read from `source`) into an ir.Arm ending at site `ee`."""
+    r = _Reader(text, source)
+    src = r.source
+    world = r.root.find("worldbody")
+    if world is None:
+        raise ModelError(f"{src}: no <worldbody>")
+    nodes, nq = _tree(r, world)
+    chain_ids = _chain(nodes, ee, src)
+    tau = _torque_limits(r, nodes)
+    bodies = _bodies(r, nodes, chain_ids, tau)
+    _check_constraints(r, bodies)
+    joints = [j for b in bodies for j in b.joints]
+    q_rest = _rest(r, nodes, chain_ids, joints, nq)
 
     if len(set(j.name for j in joints)) != len(joints):
         raise ModelError(f"{src}: duplicate joint names in the chain")
