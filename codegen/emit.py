@@ -482,15 +482,24 @@ class Emitter:
              arr("double", "armature", [fnum(j.armature) for j in js]),
              arr("double", "damping", [fnum(j.damping) for j in js]),
              "",
+             "/* Designated initializers: a field moved in armctl/model.h cannot miswire this. */",
              "const armctl_model %s_model = {" % N,
-             "    %s, %s, %s," % (cstr(N), cstr(self.source), cstr(self.key)),
-             "    %d, %d, %d," % (n, len(m.frames), m.ee_frame),
-             "    %s_frame_names_, %s_frame_kinds_," % (N, N),
-             "    %s_joint_names_, %s_joint_types_, %s_joint_limited_," % (N, N, N),
-             "    %s_q_min_, %s_q_max_, %s_tau_max_, %s_q_rest_, %s_armature_, %s_damping_," % ((N,) * 6),
-             "    {%s}," % ", ".join(fnum(x) for x in arm.gravity),
-             "    %s_T, %s_J, %s, %s_M, %s_g, %s, %s_Cdq, %s_osc_terms" % (
-                 N, N, (N + "_dJ") if m.with_derivs else "0", N, N, (N + "_C") if m.with_derivs else "0", N, N),
+             "    .abi_version = ARMCTL_MODEL_ABI_VERSION,",
+             "    .struct_size = (int)sizeof(armctl_model),",
+             "    .name = %s," % cstr(N),
+             "    .source = %s," % cstr(self.source),
+             "    .source_hash = %s," % cstr(self.key),
+             "    .ndof = %d, .nframes = %d, .ee_frame = %d," % (n, len(m.frames), m.ee_frame),
+             "    .frame_names = %s_frame_names_, .frame_kinds = %s_frame_kinds_," % (N, N),
+             "    .joint_names = %s_joint_names_, .joint_types = %s_joint_types_," % (N, N),
+             "    .joint_limited = %s_joint_limited_," % N,
+             "    .q_min = %s_q_min_, .q_max = %s_q_max_, .tau_max = %s_tau_max_," % (N, N, N),
+             "    .q_rest = %s_q_rest_, .armature = %s_armature_, .damping = %s_damping_," % (N, N, N),
+             "    .gravity = {%s}," % ", ".join(fnum(x) for x in arm.gravity),
+             "    .T = %s_T, .J = %s_J, .dJ = %s," % (N, N, (N + "_dJ") if m.with_derivs else "0"),
+             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq," % (
+                 N, N, (N + "_C") if m.with_derivs else "0", N),
+             "    .osc_terms = %s_osc_terms" % N,
              "};", ""]
         return L
 

@@ -54,9 +54,18 @@ _CF = ctypes.CFUNCTYPE(None, _vp, _vp, _vp)
 _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp, _vp, _vp)
 
 
+# ARMCTL_MODEL_ABI_VERSION of the core/include/armctl/model.h that _Model mirrors.
+ABI_VERSION = 1
+
+
+class ABIError(RuntimeError):
+    """A generated arm library whose descriptor was built against another model.h."""
+
+
 class _Model(ctypes.Structure):
-    """Mirror of armctl_model (core/include/armctl/model.h); keep in step."""
-    _fields_ = [("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
+    """Mirror of armctl_model (core/include/armctl/model.h); keep in step, and bump ABI_VERSION
+    with the header's."""
+    _fields_ = [("abi_version", ctypes.c_int), ("struct_size", ctypes.c_int), ("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
                 ("ndof", ctypes.c_int), ("nframes", ctypes.c_int), ("ee_frame", ctypes.c_int),
                 ("frame_names", ctypes.POINTER(ctypes.c_char_p)), ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
                 ("joint_names", ctypes.POINTER(ctypes.c_char_p)), ("joint_types", ctypes.POINTER(ctypes.c_int)),
@@ -81,13 +90,25 @@ def cache_root():
     return pathlib.Path.home() / ".cache" / "armctl" / "arms"
 
 
+def _abi_problem(d):
+    """Why descriptor d was not built against the model.h _Model mirrors, or None.
+    Reads only the first two fields, which every ABI version keeps in place."""
+    if d.abi_version != ABI_VERSION or d.struct_size != ctypes.sizeof(_Model):
+        return ("descriptor ABI version %d, size %d bytes; this armctl expects version %d, %d bytes "
+                "(built against another core/include/armctl/model.h: regenerate the arm)"
+                % (d.abi_version, d.struct_size, ABI_VERSION, ctypes.sizeof(_Model)))
+    return None
+
+
 def _read_hash(so, name):
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
-        return lib, d.source_hash.decode()
     except (OSError, ValueError):  # not loadable, or no NAME_model in it
         return None, None
+    if _abi_problem(d):           # stale build: regenerate into the cache instead
+        return None, None
+    return lib, d.source_hash.decode()
 
 
 def _locate(path, name, ee, build_first):
@@ -170,6 +191,9 @@ class Arm:
         self._lib = lib
         self._d = _Model.in_dll(lib, name + "_model")
         d = self._d
+        bad = _abi_problem(d)
+        if bad:
+            raise ABIError("armctl.arms: %s: %s_model: %s" % (getattr(lib, "_name", lib), name, bad))
         n = self.ndof = d.ndof
         self.name = name
         self.source = source

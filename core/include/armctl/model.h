@@ -17,6 +17,14 @@
 #ifndef ARMCTL_MODEL_H
 #define ARMCTL_MODEL_H
 
+/* The descriptor's ABI version. Bump it with every change to armctl_model
+ * (a field added, removed, reordered or retyped). A generated descriptor
+ * stores the version and sizeof(armctl_model) it was compiled against, and a
+ * loader refuses one whose values differ from its own (armctl.arms checks
+ * both; a dlopen loader calls armctl_model_abi_ok), as MuJoCo checks
+ * mjVERSION_HEADER against mj_version(). */
+#define ARMCTL_MODEL_ABI_VERSION 1
+
 enum armctl_joint_type { ARMCTL_JOINT_HINGE = 0, ARMCTL_JOINT_SLIDE = 1 };
 
 enum armctl_frame_kind {
@@ -27,6 +35,9 @@ enum armctl_frame_kind {
 };
 
 typedef struct armctl_model {
+    /* First, and never moved, so any loader can read them before trusting the rest: */
+    int abi_version;             /* ARMCTL_MODEL_ABI_VERSION the descriptor was compiled against */
+    int struct_size;             /* (int)sizeof(armctl_model) it was compiled against */
     const char *name;            /* arm name, e.g. "ur5" */
     const char *source;          /* model file it was generated from */
     const char *source_hash;     /* sha256 of model file + generator */
@@ -67,5 +78,12 @@ typedef struct armctl_model {
     int (*osc_terms)(const double *q, const double *dq, int frame, const double *offset,
                      double *T, double *J, double *M, double *g, double *cdq);
 } armctl_model;
+
+/* 1 if descriptor m was compiled against this header (same ABI version and size), else 0.
+ * Call it on a descriptor found at run time (dlsym) before using any other field. */
+static inline int armctl_model_abi_ok(const armctl_model *m)
+{
+    return m->abi_version == ARMCTL_MODEL_ABI_VERSION && m->struct_size == (int)sizeof(armctl_model);
+}
 
 #endif
