@@ -30,7 +30,6 @@ import hashlib
 import os
 import pathlib
 import shutil
-import sys
 import tempfile
 
 import numpy as np
@@ -77,8 +76,8 @@ class _Model(ctypes.Structure):
 
 
 def _codegen():
-    if str(REPO) not in sys.path:
-        sys.path.insert(0, str(REPO))
+    # imported on first use (SymPy is slow to import); codegen is the armctl-codegen
+    # package (pyproject.toml at the repo root), installed editable by `make deps`
     import codegen.build
     return codegen.build
 

@@ -8,7 +8,7 @@ root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
 cd "$root"
 deps=tools/deps
 stamp=.venv/.deps-stamp
-key=$(cat $deps/apt.txt $deps/requirements.txt tools/pyproject.toml $deps/install.sh | sha256sum | cut -d' ' -f1)
+key=$(cat $deps/apt.txt $deps/requirements.txt tools/pyproject.toml pyproject.toml $deps/install.sh | sha256sum | cut -d' ' -f1)
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$key" ] && [ -x .venv/bin/python ]; then
     exit 0
 fi
@@ -37,12 +37,13 @@ if [ -n "$missing" ]; then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
 fi
 
-# 2. The project venv, pinned packages, armctl editable.
+# 2. The project venv, pinned packages, armctl and codegen (./pyproject.toml) editable.
 if [ ! -x .venv/bin/python ]; then
     echo "deps: creating .venv with $($py --version)"
     $py -m venv .venv
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r $deps/requirements.txt
 .venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e tools
+.venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e .
 echo "$key" > "$stamp"
 echo "deps: ok"
