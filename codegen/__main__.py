@@ -1,5 +1,6 @@
 """python -m codegen MODEL --name NAME --out DIR [--ee SITE] [--shared]"""
 import argparse
+import subprocess
 import sys
 
 from .errors import ModelError
@@ -22,6 +23,12 @@ def main(argv=None):
     except ModelError as e:
         sys.stderr.write("codegen: error: %s\n" % e)
         return 2
+    except OSError as e:                       # the output could not be written
+        sys.stderr.write("codegen: error: %s\n" % e)
+        return 1
+    except subprocess.CalledProcessError as e:  # --shared: cc already printed why
+        sys.stderr.write("codegen: error: %s exited with status %d\n" % (e.cmd[0], e.returncode))
+        return 1
     return 0
 
 

@@ -213,3 +213,19 @@ def test_deep_but_allowed_tree_generates(tmp_path):
     path = _write(tmp_path, "deep.xml", _nested_mjcf(200))
     build.generate(path, "deep", tmp_path / "out", progress=False, derivs=False)
     assert "Lumped rigidly into b0" in (tmp_path / "out" / "deep.h").read_text()
+
+
+def test_cli_io_failures_are_errors_not_tracebacks(tmp_path):
+    """An output directory that cannot be made, and a compiler that fails (--shared), end in
+    `codegen: error:` and exit status 1."""
+    import os
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    model = REPO / "sim" / "models" / "onejoint.xml"
+    r = subprocess.run([sys.executable, "-m", "codegen", str(model), "--out", str(blocker / "out"), "--quiet"],
+                       cwd=REPO, capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr.startswith("codegen: error: ") and "Traceback" not in r.stderr, r.stderr
+    env = dict(os.environ, CC="false")
+    r = subprocess.run([sys.executable, "-m", "codegen", str(model), "--out", str(tmp_path / "o"), "--shared",
+                        "--quiet"], cwd=REPO, env=env, capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr == "codegen: error: false exited with status 1\n", r.stderr
