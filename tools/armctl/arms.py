@@ -64,7 +64,8 @@ class ABIError(RuntimeError):
 class _Model(ctypes.Structure):
     """Mirror of armctl_model (core/include/armctl/model.h); keep in step, and bump ABI_VERSION
     with the header's."""
-    _fields_ = [("abi_version", ctypes.c_int), ("struct_size", ctypes.c_int), ("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
+    _fields_ = [("abi_version", ctypes.c_int), ("struct_size", ctypes.c_int),
+                ("name", ctypes.c_char_p), ("source", ctypes.c_char_p), ("source_hash", ctypes.c_char_p),
                 ("ndof", ctypes.c_int), ("nframes", ctypes.c_int), ("ee_frame", ctypes.c_int),
                 ("frame_names", ctypes.POINTER(ctypes.c_char_p)), ("frame_kinds", ctypes.POINTER(ctypes.c_int)),
                 ("joint_names", ctypes.POINTER(ctypes.c_char_p)), ("joint_types", ctypes.POINTER(ctypes.c_int)),
