@@ -405,7 +405,8 @@ def _evaluate(model, exprs, q, dq):
         env[s] = float(q[i])
     for i, s in enumerate(model.dq):
         env[s] = float(dq[i])
-    for s, e in model.p.defs:
+    for i in model.p.needed(exprs):      # only the temporaries these outputs read, in order
+        s, e = model.p.defs[i]
         env[s] = float(e.subs({x: env[x] for x in e.free_symbols}))
     return np.array([float(e.subs({x: env[x] for x in e.free_symbols})) for e in exprs])
 
