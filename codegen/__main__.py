@@ -1,9 +1,9 @@
 """python -m codegen MODEL --name NAME --out DIR [--ee SITE] [--shared]"""
 import argparse
+import subprocess
 import sys
 
-from .build import generate
-from .sources import ModelError
+from .errors import ModelError
 
 
 def main(argv=None):
@@ -17,10 +17,18 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     a = ap.parse_args(argv)
     try:
+        # imported here: choosing the engine (ARMCTL_SYMBOLIC) may itself fail, with a message
+        from .build import generate
         generate(a.model, a.name, a.out, a.ee, a.shared, progress=not a.quiet)
     except ModelError as e:
         sys.stderr.write("codegen: error: %s\n" % e)
         return 2
+    except OSError as e:                       # the output could not be written
+        sys.stderr.write("codegen: error: %s\n" % e)
+        return 1
+    except subprocess.CalledProcessError as e:  # --shared: cc already printed why
+        sys.stderr.write("codegen: error: %s exited with status %d\n" % (e.cmd[0], e.returncode))
+        return 1
     return 0
 
 
