@@ -469,6 +469,14 @@ static int jacobi_svd_tall(double W[], int m, int n, double U[], double s[], dou
 {
     armctl_la_identity(n, V);
     const double tol = m * DBL_EPSILON;
+    /* A column whose squared norm is below (eps |W|_F)^2 is rounding noise
+     * (rotations keep |W|_F): rotating it against a real column only makes
+     * new noise of arbitrary direction, so a rank-deficient W (a planar arm's
+     * 3 x n Jacobian with its zero row) would cycle until the sweeps run out. */
+    double frob2 = 0.0;
+    for (int i = 0; i < m * n; i++)
+        frob2 += W[i] * W[i];
+    const double noise2 = DBL_EPSILON * DBL_EPSILON * frob2;
     int converged = 0;
     for (int sweep = 0; sweep < SVD_MAX_SWEEPS && !converged; sweep++) {
         converged = 1;
@@ -486,7 +494,7 @@ static int jacobi_svd_tall(double W[], int m, int n, double U[], double s[], dou
                  * m eps |w_p| |w_q|, so a tighter test can cycle forever on
                  * rotations that only move rounding noise (seen: a 6 x 6
                  * UR5 Jacobian that never converged with plain eps). */
-                if (!(fabs(g) > tol * sqrt(a) * sqrt(b)))
+                if (!(fabs(g) > tol * sqrt(a) * sqrt(b)) || a <= noise2 || b <= noise2)
                     continue;
                 converged = 0;
                 /* rotation zeroing the (p,q) entry of the 2x2 Gram matrix */

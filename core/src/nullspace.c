@@ -78,6 +78,8 @@ int armctl_null_generate(const armctl_null *c, const double q[], const double dq
     const int n = m->ndof;
     if (!armctl_la_all_finite(q, n) || !armctl_la_all_finite(dq, n))
         return ARMCTL_ENONFINITE;
+    if (c->generate_fn) /* a kind of another module (armctl/avoid.h) */
+        return c->generate_fn(c, q, dq, M, u, work);
     if (!M) {
         assert(work);
         m->M(q, work);

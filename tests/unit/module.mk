@@ -45,3 +45,10 @@ TEST_CFLAGS_test_osc += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)
 TEST_OBJS_test_closedloop   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_closedloop += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
 TEST_LIBS_test_closedloop   += $(MUJOCO_LIBS)
+
+# test_sliding, test_avoid (controllers part 2): Sliding, AvoidJointLimits and
+# AvoidObstacles over three generated arms.
+TEST_OBJS_test_sliding   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_sliding += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
+TEST_OBJS_test_avoid     += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_avoid   += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2

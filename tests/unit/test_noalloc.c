@@ -18,6 +18,8 @@
 #include "armctl/osc.h"
 #include "armctl/rot.h"
 #include "ur5.h"
+#include "armctl/avoid.h"   /* controllers part 2: test_part2_controllers_allocate_nothing */
+#include "armctl/sliding.h"
 
 /* A well-conditioned SPD 6x6 matrix and a general 6x7 one, built without heap. */
 static void fill(double *A, int m, int n, double seed)
@@ -156,6 +158,61 @@ static void test_controllers_allocate_nothing(void **state)
     assert_int_equal(alloc_count_frees(), 0);
 }
 
+
+/* ---- controllers part 2: Sliding (both modes), AvoidJointLimits (wall and
+ * gradient, cross_zero), AvoidObstacles (alone and in an OSC's null-space
+ * stack, segments inside the threshold) ---------------------------------- */
+static void test_part2_controllers_allocate_nothing(void **state)
+{
+    const armctl_model *m = &ur5_model;
+    static double ws[2048], wo[1024];
+    double q[6] = {0.1, -1.2, 1.4, -0.3, 0.7, 2.0}, dq[6] = {0.5, -0.2, 0.3, 1.0, -0.7, 0.4};
+    double tgt[6] = {0.3, 0.2, 0.4, 0.1, -0.2, 0.3}, tv[6] = {0.1, 0, 0, 0, 0, 0.2}, u[6], w[36];
+    const double off[3] = {0, 0, 0.05}, lo[6] = {0.2, -2, -2, -2, -2, -2}, hi[6] = {2, 2, 2, 2, 2, 1.9};
+    const int cz[6] = {0, 0, 0, 0, 1, 0}, grad[6] = {1, 0, 1, 0, 0, 1};
+    double T[16], ob[8];
+    armctl_sliding sl;
+    armctl_sliding_config scfg;
+    armctl_null lim, obs;
+    armctl_osc osc;
+    armctl_osc_config cfg;
+    (void)state;
+    assert_true(armctl_sliding_worksize(m) <= sizeof ws && armctl_osc_worksize(m) <= sizeof ws &&
+                armctl_null_obstacles_worksize(m) <= sizeof wo);
+    m->T(q, m->ee_frame, T);
+    ob[0] = T[3] + 0.05; ob[1] = T[7]; ob[2] = T[11]; ob[3] = 0.03; /* near the last segment */
+    ob[4] = 0.0; ob[5] = 0.0; ob[6] = 0.3; ob[7] = 0.05;
+    alloc_count_reset();
+    for (int cart = 0; cart < 2; cart++) {
+        armctl_sliding_config_default(&scfg);
+        scfg.cartesian = cart;
+        assert_int_equal(armctl_sliding_init(&sl, m, &scfg, ws, sizeof ws), ARMCTL_OK);
+        for (int k = 0; k < 20; k++) {
+            q[k % 6] += 1e-3;
+            assert_int_equal(armctl_sliding_generate(&sl, q, dq, tgt, k & 1 ? tv : NULL, k & 2 ? tv : NULL,
+                                                     m->ee_frame, k & 4 ? off : NULL, u), ARMCTL_OK);
+        }
+    }
+    assert_int_equal(armctl_null_limits_init(&lim, m, lo, hi, NULL, cz, grad), ARMCTL_OK);
+    assert_int_equal(armctl_null_obstacles_init(&obs, m, 0.2, 1.0, 500.0, 1, wo, sizeof wo), ARMCTL_OK);
+    assert_int_equal(armctl_null_obstacles_set(&obs, ob, 2), ARMCTL_OK);
+    assert_int_equal(armctl_null_generate(&lim, q, dq, NULL, u, NULL), ARMCTL_OK);
+    assert_int_equal(armctl_null_generate(&obs, q, dq, NULL, u, w), ARMCTL_OK);
+    assert_true(u[0] != 0.0); /* the obstacle is inside the threshold: the full path ran */
+    armctl_osc_config_default(&cfg);
+    cfg.kp = 100;
+    cfg.n_null = 2;
+    cfg.null_controllers[0] = &lim;
+    cfg.null_controllers[1] = &obs;
+    assert_int_equal(armctl_osc_init(&osc, m, &cfg, ws, sizeof ws), ARMCTL_OK);
+    for (int k = 0; k < 20; k++) {
+        q[k % 6] += 1e-3;
+        assert_int_equal(armctl_osc_generate(&osc, q, dq, tgt, NULL, m->ee_frame, NULL, u), ARMCTL_OK);
+    }
+    assert_int_equal(alloc_count(), 0);
+    assert_int_equal(alloc_count_frees(), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +220,7 @@ int main(void)
         cmocka_unit_test(test_rot_allocates_nothing),
         cmocka_unit_test(test_generated_arm_allocates_nothing),
         cmocka_unit_test(test_controllers_allocate_nothing),
+        cmocka_unit_test(test_part2_controllers_allocate_nothing),
     };
     return cmocka_run_group_tests_name("noalloc", tests, NULL, NULL);
 }

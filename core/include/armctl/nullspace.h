@@ -15,7 +15,15 @@
  *                   wrap(x) = ((x + pi) mod 2 pi) - pi with numpy's floor
  *                   modulo, so in [-pi, pi) (pi itself only by rounding).
  * No heap, no static state; the struct is read-only during generate, so one
- * controller may serve several OSCs and threads. */
+ * controller may serve several OSCs and threads.
+ *
+ * Extension (controllers part 2, armctl/avoid.h): AvoidJointLimits and
+ * AvoidObstacles are armctl_null kinds too, implemented in their own
+ * modules. Such a kind sets `generate_fn`, which armctl_null_generate calls
+ * after its finiteness check (Damping and RestingConfig leave it NULL), and
+ * keeps its data in the `limits` / `obstacles` members. An AvoidObstacles
+ * controller writes scratch into its caller-owned workspace during
+ * generate: it serves one OSC / thread at a time. */
 #ifndef ARMCTL_NULLSPACE_H
 #define ARMCTL_NULLSPACE_H
 
@@ -24,7 +32,34 @@
 #include "armctl/model.h"
 #include "armctl/status.h"
 
-enum armctl_null_kind { ARMCTL_NULL_DAMPING = 1, ARMCTL_NULL_RESTING = 2 };
+enum armctl_null_kind {
+    ARMCTL_NULL_DAMPING = 1,
+    ARMCTL_NULL_RESTING = 2,
+    ARMCTL_NULL_JOINT_LIMITS = 3,  /* armctl/avoid.h */
+    ARMCTL_NULL_OBSTACLES = 4      /* armctl/avoid.h */
+};
+
+struct armctl_null;
+/* A kind's step (see armctl_null_generate): q, dq already checked finite. */
+typedef int (*armctl_null_fn)(const struct armctl_null *c, const double q[], const double dq[],
+                              const double M[], double u[], double work[]);
+
+/* AvoidJointLimits data (armctl/avoid.h), in the arm's own q convention. */
+typedef struct armctl_null_limits {
+    double lo[ARMCTL_NMAX], hi[ARMCTL_NMAX]; /* (ndof) limits after the cross_zero swap; NaN = none */
+    double tau[ARMCTL_NMAX];                 /* (ndof) max_torque, >= 0 */
+    int cross_zero[ARMCTL_NMAX];             /* (ndof) 0/1 */
+    int gradient[ARMCTL_NMAX];               /* (ndof) 0/1 */
+} armctl_null_limits;
+
+/* AvoidObstacles data (armctl/avoid.h); the arrays live in the caller's workspace. */
+typedef struct armctl_null_obstacles {
+    double threshold, gain, maximum;         /* m, -, N.m (clip) */
+    int n_obstacles;                         /* 0..ARMCTL_MAX_OBSTACLES */
+    double *obstacles;                       /* (ARMCTL_MAX_OBSTACLES x 4) [x y z r] */
+    int seg_frame[ARMCTL_NMAX + 1];          /* (ndof + 1) anchor frame of joint i, then EE */
+    double *P, *L, *J, *X, *pw, *Mw;         /* scratch: (ndof+1) x 3, nn, 6n, 3n, pinv work, nn */
+} armctl_null_obstacles;
 
 typedef struct armctl_null {
     const armctl_model *m;
@@ -34,6 +69,10 @@ typedef struct armctl_null {
     double rest[ARMCTL_NMAX];      /* (ndof) rest angles, rad; read where mask is set */
     int mask[ARMCTL_NMAX];         /* (ndof) 1: joint has a rest angle (abr's non-None) */
     const char *err_arg;           /* after a failed init: name of the bad argument */
+    /* extension (armctl/avoid.h) */
+    armctl_null_fn generate_fn;    /* kinds implemented outside nullspace.c; NULL otherwise */
+    armctl_null_limits limits;     /* ARMCTL_NULL_JOINT_LIMITS */
+    armctl_null_obstacles obst;    /* ARMCTL_NULL_OBSTACLES */
 } armctl_null;
 
 /* Damping null-space controller u = -kv M dq. kv finite and >= 0, else
