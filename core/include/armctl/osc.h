@@ -15,8 +15,12 @@
  *   use_g: u += g (armctl's g HOLDS the arm: abr_control subtracts its g)
  *   null space: u += N u_c for each null controller, N = I - J_s^T Jbar^T,
  *               Jbar = M^-1 J_s^T Lambda.
- * Lambda^-1 is formed as W^T W with W = L^-1 J_s^T, M = L L^T (Cholesky),
- * which is cheaper than forming M^-1 and exactly symmetric.
+ * How (same maths, cheaper): M = L L^T (Cholesky), W = L^-1 J_s^T,
+ * Lambda^-1 = W^T W (exactly symmetric); in the regular branch Lambda stays
+ * as the Cholesky factor of Lambda^-1 (its determinant decides the branch)
+ * and is applied by solves; N u_c = u_c - J_s^T Lambda W^T L^-1 u_c is
+ * applied without forming N. About 0.85 us per 6-DOF step with one null
+ * controller (tools/bench/README.md).
  * M is M + diag(armature) when use_armature is set (default; abr_control
  * has no armature). Differences from abr_control are listed in README.md.
  *
@@ -72,7 +76,9 @@ typedef struct armctl_osc {
     double *T, *J, *M, *L, *g, *cdq;        /* 16, 6n, nn, nn (Cholesky factor of M), n, n */
     double *Js, *Mx;                        /* 6n (m x n used), 36 (m x m: Lambda, or see lx_mode) */
     double *uc, *training, *tmp;            /* n, n, n */
-    double *lw;                             /* armctl_osc_lambda_work(6, n) + 6n; starts with Js M^-1 */
+    double *lw;                             /* armctl_osc_lambda_work(6, n) */
+    double *W, *rl;                         /* n x m: L^-1 Js^T; n: 1 / L_ii */
+    double rlx[6];                          /* lx_mode: 1 / diagonal of Lambda^-1's factor */
 } armctl_osc;
 
 /* Fill cfg with abr_control's defaults (listed in the struct). */
