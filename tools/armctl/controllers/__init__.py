@@ -275,3 +275,10 @@ class Floating(_Base):
         if rc < 0:
             _cctrl.check(rc, self._L.armctl_floating_err_arg(self._ca), "q")
         return u
+
+
+# controllers part 2 (their own modules; they import the helpers above)
+from ._sliding import Sliding  # noqa: E402
+from ._avoid import AvoidJointLimits, AvoidObstacles  # noqa: E402
+
+__all__ += ["Sliding", "AvoidJointLimits", "AvoidObstacles"]
