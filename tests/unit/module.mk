@@ -52,3 +52,10 @@ TEST_OBJS_test_sliding   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/u
 TEST_CFLAGS_test_sliding += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 TEST_OBJS_test_avoid     += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_avoid   += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
+
+# test_closedloop2 (controllers part 2 in closed loop) includes test_closedloop.c
+# for its plant and target helpers (one plant, not a copy).
+TEST_OBJS_test_closedloop2   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_closedloop2 += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
+TEST_LIBS_test_closedloop2   += $(MUJOCO_LIBS)
+$(BIN)/test_closedloop2: tests/unit/test_closedloop.c
