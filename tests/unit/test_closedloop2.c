@@ -7,7 +7,7 @@
  * so the two tests share one plant, not two copies of it.
  *
  * Pass criteria (issue 11), all on MuJoCo's own EE site / joint state:
- *  - Sliding, Cartesian (kd = 160, lamb = 30, abr_control's defaults): a
+ *  - Sliding, Cartesian (lamb = 30, abr_control's default; kd below): a
  *    target on a 0.1 m circle at 0.5 Hz, position, velocity and
  *    acceleration fed, starting on the circle at the rest posture; RMS
  *    position error over t in [1, 3] s < 5 mm (threejoint in its plane,
@@ -21,12 +21,16 @@
  *  - AvoidObstacles (UR5, OSC xyz): a sphere on the EE's straight way
  *    (shown: the plain reach puts a link segment inside it); with the
  *    controller's torque added to the OSC's no segment enters the sphere
- *    and the EE ends within 1 cm after 3 s;
+ *    and the EE ends within 1 cm after 3 s (which runs: test_avoid_obstacles);
  *  - a wrong model: the plant's link masses and inertias scaled by +-20 %
  *    (alternating signs along the chain; the loaded MJCF edited in memory
  *    and mj_setConst, i.e. a perturbed copy of the file); part 1's 20 OSC
- *    xyz reaches per arm end within 1 cm after 2 s without the integral term
- *    and within 1 mm after 3 s with it. */
+ *    xyz reaches per arm (its targets and gains) end within 1 cm after 2 s
+ *    without the integral term and within 1 mm with ki = 0.005, integrating
+ *    only within 2 cm of the target (the test resets the integrator farther
+ *    out: without that anti-windup the start's large error winds it up and
+ *    the planar arm stalls 0.29 m off on one target, measured).
+ * Sliding's gains: see sliding_kd. */
 #define main closedloop_part1_main_
 #include "test_closedloop.c"
 #undef main
@@ -385,6 +389,92 @@ static void test_avoid_obstacles(void **state)
     plant_close(&p);
 }
 
+/* ---- a wrong model --------------------------------------------------------- */
+
+/* The plant's body masses and inertias scaled by 1 + 0.2 (-1)^b (body id b),
+ * then mj_setConst: a perturbed copy of the model file, in memory. */
+static void perturb_masses(plant *p)
+{
+    for (int b = 1; b < p->mm->nbody; b++) {
+        const double f = 1.0 + 0.2 * (b % 2 ? 1.0 : -1.0);
+        p->mm->body_mass[b] *= f;
+        for (int k = 0; k < 3; k++)
+            p->mm->body_inertia[3 * b + k] *= f;
+    }
+    mj_setConst(p->mm, p->d);
+}
+
+/* Part 1's OSC xyz reaches (same targets and gains) on the perturbed plant;
+ * the worst final EE error over NTARGETS after `steps` ms. */
+static double run_wrong_model(const armctl_model *am, const int dof[6], unsigned long long seed, double ki,
+                              int steps)
+{
+    plant p;
+    plant_open(&p, am);
+    perturb_masses(&p);
+    armctl_null damp;
+    assert_int_equal(armctl_null_damping_init(&damp, am, 10.0, 1), ARMCTL_OK);
+    armctl_osc_config cfg;
+    armctl_osc_config_default(&cfg);
+    cfg.kp = 200;
+    cfg.ki = ki;
+    memcpy(cfg.ctrlr_dof, dof, sizeof cfg.ctrlr_dof);
+    cfg.n_null = 1;
+    cfg.null_controllers[0] = &damp;
+    armctl_osc c;
+    assert_int_equal(armctl_osc_init(&c, am, &cfg, WS, sizeof WS), ARMCTL_OK);
+    double start[3], T[16], worst = 0;
+    am->T(am->q_rest, am->ee_frame, T);
+    start[0] = T[3]; start[1] = T[7]; start[2] = T[11];
+    for (int t = 0; t < NTARGETS; t++) {
+        double pose[6], qt[4], qgoal[N], q[N], dq[N], u[N], x[3];
+        draw_target(&seed, am, dof, start, pose, qt, qgoal);
+        armctl_osc_reset_integrator(&c);
+        plant_reset(&p, am->q_rest, NULL);
+        for (int k = 0; k < steps; k++) {
+            plant_state(&p, q, dq);
+            if (ki > 0) {
+                /* anti-windup: integrate only within 2 cm of the target (the
+                 * model's own kinematics, which the mass error does not touch) */
+                double Tq[16];
+                am->T(q, am->ee_frame, Tq);
+                const double d[3] = {dof[0] ? Tq[3] - pose[0] : 0, dof[1] ? Tq[7] - pose[1] : 0,
+                                     dof[2] ? Tq[11] - pose[2] : 0};
+                if (armctl_la_norm(d, 3) > 0.02)
+                    armctl_osc_reset_integrator(&c);
+            }
+            assert_int_equal(armctl_osc_generate(&c, q, dq, pose, NULL, am->ee_frame, NULL, u), ARMCTL_OK);
+            plant_step(&p, u);
+        }
+        ee_now(&p, x);
+        double e[3] = {0, 0, 0};
+        for (int i = 0; i < 3; i++)
+            e[i] = dof[i] ? x[i] - pose[i] : 0.0;
+        worst = fmax(worst, armctl_la_norm(e, 3));
+    }
+    plant_close(&p);
+    return worst;
+}
+
+static void test_wrong_model(void **state)
+{
+    (void)state;
+    const armctl_model *arms[3] = {&threejoint_model, &ur5_model, &jaco2_model};
+    const int xy[6] = {1, 1, 0, 0, 0, 0}, xyz[6] = {1, 1, 1, 0, 0, 0};
+    const unsigned long long seeds[3] = {101, 102, 103}; /* part 1's */
+    for (int a = 0; a < 3; a++) {
+        const int *dof = a == 0 ? xy : xyz;
+        const double e0 = run_wrong_model(arms[a], dof, seeds[a], 0.0, SIM_STEPS);
+        const double e1 = run_wrong_model(arms[a], dof, seeds[a], 0.005, SIM_STEPS);
+        printf("%s OSC xyz on a +-20 %% mass plant, %d targets: worst %.2g m after 2 s without ki, "
+               "%.2g m with ki = 0.005\n", arms[a]->name, NTARGETS, e0, e1);
+        if (!(e0 < 0.01))
+            fail_msg("%s wrong model: %.3g m without ki", arms[a]->name, e0);
+        if (!(e1 < 1e-3))
+            fail_msg("%s wrong model: %.3g m with ki", arms[a]->name, e1);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -392,6 +482,7 @@ int main(void)
         cmocka_unit_test(test_sliding_joint_sinusoid),
         cmocka_unit_test(test_avoid_joint_limits),
         cmocka_unit_test(test_avoid_obstacles),
+        cmocka_unit_test(test_wrong_model),
     };
     return cmocka_run_group_tests_name("closedloop2", tests, NULL, NULL);
 }
