@@ -106,3 +106,21 @@ bench-osc: $$(BENCH_OSC_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
 	@$(PY) tools/bench/bench_osc.py $(BENCH_OSC_ARMS)
 
 BENCH_RUNS += bench-osc
+
+# ---- bench-sliding (controllers part 2): one Cartesian Sliding step, C vs
+# armctl.controllers vs a fixed numpy baseline (bench_sliding.c / .py; same
+# shape as bench-osc).
+BENCH_SLIDING_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
+BENCH_SLIDING_BINS  = $(foreach a,$(BENCH_SLIDING_ARMS),$(BIN)/bench_sliding_$(a))
+
+$(BIN)/bench_sliding_%: tools/bench/bench_sliding.c $(BENCH_HDRS) $$(ARMS_DIR)/$$*/lib$$*.a $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$*_model $(LDFLAGS) -o $@ $< $(ARMS_DIR)/$*/lib$*.a $(BUILD)/libarmctl.a -lm
+
+ALL_TARGETS += $(BENCH_SLIDING_BINS)
+
+.PHONY: bench-sliding
+bench-sliding: $$(BENCH_SLIDING_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
+	@$(PY) tools/bench/bench_sliding.py $(BENCH_SLIDING_ARMS)
+
+BENCH_RUNS += bench-sliding
