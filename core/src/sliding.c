@@ -1,8 +1,18 @@
 /* armctl_sliding: sliding control over the arm descriptor, step for step as
  * abr_control's Sliding (reference abr_control.md 2.3) with the holding
  * torque +g. The Cartesian mode takes T, J, M and g from one fused
- * osc_terms call, dJ from the descriptor, pinv(J) from the SVD in la; the
- * Coriolis term goes through coriolis_times, the only place C enters. */
+ * osc_terms call and dJ from the descriptor; the Coriolis term goes through
+ * coriolis_times, the only place C enters.
+ *
+ * pinv(J) (3 x n): numpy's SVD pseudo-inverse with rcond 1e-15 is, for a J
+ * whose condition number is far below 1e15, exactly J^T (J J^T)^-1, which a
+ * Householder QR of J^T = Q R gives as Q R^-T, applied to a vector by one
+ * triangular solve and three reflections (no SVD, no n x 3 matrix). The QR
+ * path is taken only when the Frobenius condition estimate |R|_F |R^-1|_F
+ * (>= kappa_2) is at most PINV_QR_KAPPA, so no singular value can be near
+ * the cut; otherwise (rank-deficient J, the planar arm, singular poses, n <
+ * 3) the SVD pinv of la is used, with numpy's cut. Both agree with numpy to
+ * about kappa eps. */
 #include "armctl/sliding.h"
 
 #include <assert.h>
@@ -83,6 +93,72 @@ int armctl_sliding_init(armctl_sliding *c, const armctl_model *m,
     return ARMCTL_OK;
 }
 
+/* Largest Frobenius condition estimate for which pinv(J) takes the QR path. */
+#define PINV_QR_KAPPA 1e8
+
+/* Householder QR of J^T (n x 3, n >= 3) into A (n x 3, reflectors below and
+ * on the diagonal, R's strict upper triangle above) and r (3: R's diagonal,
+ * then 3 betas). Returns 1 if R is well conditioned enough for the QR path. */
+static int qr_jt(const double J[] /* 3 x n */, int n, double A[] /* n x 3 */, double r[6])
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++)
+            A[3 * i + k] = J[(size_t)k * n + i];
+    for (int k = 0; k < 3; k++) {
+        double nx = 0.0;
+        for (int i = k; i < n; i++)
+            nx += A[3 * i + k] * A[3 * i + k];
+        nx = sqrt(nx);
+        const double alpha = A[3 * k + k] > 0.0 ? -nx : nx;
+        A[3 * k + k] -= alpha; /* v = x - alpha e1, kept in A[k:n, k] */
+        double vv = 0.0;
+        for (int i = k; i < n; i++)
+            vv += A[3 * i + k] * A[3 * i + k];
+        const double beta = vv > 0.0 ? 2.0 / vv : 0.0;
+        for (int j = k + 1; j < 3; j++) {
+            double d = 0.0;
+            for (int i = k; i < n; i++)
+                d += A[3 * i + k] * A[3 * i + j];
+            d *= beta;
+            for (int i = k; i < n; i++)
+                A[3 * i + j] -= d * A[3 * i + k];
+        }
+        r[k] = alpha;
+        r[3 + k] = beta;
+    }
+    if (!(r[0] != 0.0 && r[1] != 0.0 && r[2] != 0.0))
+        return 0;
+    /* |R|_F |R^-1|_F with R^-1 upper triangular, written out */
+    const double r01 = A[1], r02 = A[2], r12 = A[5];
+    const double i00 = 1.0 / r[0], i11 = 1.0 / r[1], i22 = 1.0 / r[2];
+    const double i01 = -r01 * i00 * i11, i12 = -r12 * i11 * i22;
+    const double i02 = -(r01 * i12 + r02 * i22) * i00;
+    const double nr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r01 * r01 + r02 * r02 + r12 * r12;
+    const double ni = i00 * i00 + i11 * i11 + i22 * i22 + i01 * i01 + i02 * i02 + i12 * i12;
+    return nr * ni <= PINV_QR_KAPPA * PINV_QR_KAPPA;
+}
+
+/* x (n) = Q R^-T a = pinv(J) a from qr_jt's factors. */
+static void qr_pinv_apply(const double A[], const double r[6], int n, const double a[3], double x[])
+{
+    const double y0 = a[0] / r[0];
+    const double y1 = (a[1] - A[1] * y0) / r[1];
+    const double y2 = (a[2] - A[2] * y0 - A[5] * y1) / r[2];
+    for (int i = 0; i < n; i++)
+        x[i] = 0.0;
+    x[0] = y0;
+    x[1] = y1;
+    x[2] = y2;
+    for (int k = 2; k >= 0; k--) { /* Q = H0 H1 H2 */
+        double d = 0.0;
+        for (int i = k; i < n; i++)
+            d += A[3 * i + k] * x[i];
+        d *= r[3 + k];
+        for (int i = k; i < n; i++)
+            x[i] -= d * A[3 * i + k];
+    }
+}
+
 /* out (n) = C(q, dq) v. The one place Sliding multiplies by C: it forms C
  * (n x n, into Cw) today; a generated product C(q, dq) v (the descriptor's
  * Cdq is its v = dq case) can replace the body without the matrix. */
@@ -131,21 +207,31 @@ int armctl_sliding_generate(armctl_sliding *c, const double q[], const double dq
                         c->T[4 * i + 2] * offset[2];
         }
         armctl_la_mv(c->J, dq, 3, n, xd); /* rows 0-2: linear */
-        int rc = armctl_la_pinv(c->J, 3, n, ARMCTL_SLIDING_PINV_RCOND, c->Jp, c->pw);
-        if (rc)
-            return sfail(c, "q", rc);
+        double qr[6];
+        const int use_qr = n >= 3 && qr_jt(c->J, n, c->Jp, qr);
+        if (!use_qr) {
+            const int rc = armctl_la_pinv(c->J, 3, n, ARMCTL_SLIDING_PINV_RCOND, c->Jp, c->pw);
+            if (rc)
+                return sfail(c, "q", rc);
+        }
         for (int i = 0; i < 3; i++) {
             const double vd = target_vel ? target_vel[i] : 0.0;
             a[i] = vd + lamb * (target[i] - x[i]);
         }
-        armctl_la_mv(c->Jp, a, n, 3, dqr);
+        if (use_qr)
+            qr_pinv_apply(c->Jp, qr, n, a, dqr);
+        else
+            armctl_la_mv(c->Jp, a, n, 3, dqr);
         armctl_la_mv(c->dJ, dqr, 3, n, jd);
         for (int i = 0; i < 3; i++) {
             const double vd = target_vel ? target_vel[i] : 0.0;
             const double ad = target_acc ? target_acc[i] : 0.0;
             b[i] = ad + lamb * (vd - xd[i]) - jd[i];
         }
-        armctl_la_mv(c->Jp, b, n, 3, ddqr);
+        if (use_qr)
+            qr_pinv_apply(c->Jp, qr, n, b, ddqr);
+        else
+            armctl_la_mv(c->Jp, b, n, 3, ddqr);
     } else {
         m->M(q, c->M);
         m->g(q, c->g);

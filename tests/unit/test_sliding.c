@@ -197,6 +197,49 @@ static void test_cartesian_planar(void **state)
     assert_true(v[2] == 0.0);
 }
 
+/* dq_r = pinv(J) (v_d + lamb (x_d - x)) with la's SVD pinv (numpy's cut at
+ * rcond 1e-15) as the yardstick: at regular poses (sliding.c's QR path), and
+ * with the UR5's elbow straight and the Jaco2's wrist at its singularity,
+ * where J loses rank (the SVD path). */
+static void test_cartesian_pinv_paths(void **state)
+{
+    (void)state;
+    const armctl_model *arms[2] = {&ur5_model, &jaco2_model};
+    const int sing_joint[2] = {2, 1};
+    unsigned long long s = 21;
+    for (int a = 0; a < 2; a++) {
+        const armctl_model *m = arms[a];
+        const int n = m->ndof;
+        armctl_sliding c;
+        init_ok(&c, m, 1);
+        for (int t = 0; t < 20; t++) {
+            double q[N], dq[N], xd[3], vd[3], u[N], J[6 * N], Jp[3 * N], T[16], w[1024], b[3], want[N];
+            rand_q(&s, m, q);
+            if (t % 2)
+                q[sing_joint[a]] = 0.0;
+            for (int i = 0; i < n; i++)
+                dq[i] = urand(&s) - 0.5;
+            for (int i = 0; i < 3; i++) {
+                xd[i] = urand(&s) - 0.5;
+                vd[i] = urand(&s) - 0.5;
+            }
+            assert_int_equal(armctl_sliding_generate(&c, q, dq, xd, vd, NULL, m->ee_frame, NULL, u), ARMCTL_OK);
+            assert_true(armctl_la_all_finite(u, n));
+            m->J(q, m->ee_frame, NULL, J);
+            m->T(q, m->ee_frame, T);
+            assert_true(armctl_la_pinv_work(3, n) <= sizeof w / sizeof w[0]);
+            assert_int_equal(armctl_la_pinv(J, 3, n, 1e-15, Jp, w), ARMCTL_OK);
+            for (int i = 0; i < 3; i++)
+                b[i] = vd[i] + 30.0 * (xd[i] - T[4 * i + 3]);
+            armctl_la_mv(Jp, b, n, 3, want);
+            double got[N];
+            for (int i = 0; i < n; i++)
+                got[i] = dq[i] - armctl_sliding_s(&c)[i];
+            assert_true(maxdiff(got, want, n) <= 1e-9 * (maxabs(want, n) + 1));
+        }
+    }
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -263,6 +306,7 @@ int main(void)
         cmocka_unit_test(test_joint_space),
         cmocka_unit_test(test_cartesian_reference),
         cmocka_unit_test(test_cartesian_planar),
+        cmocka_unit_test(test_cartesian_pinv_paths),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests_name("sliding", tests, NULL, NULL);

@@ -44,7 +44,7 @@ typedef struct armctl_sliding {
     double s[ARMCTL_NMAX];              /* (ndof) dq - dq_r of the last successful step */
     /* workspace, carved from the caller's memory by init */
     double *T, *J, *dJ, *M, *C, *g;     /* 16, 6n, 6n, nn, nn, n */
-    double *Jp, *pw;                    /* n x 3 pinv(J), armctl_la_pinv_work(3, n) */
+    double *Jp, *pw;                    /* n x 3 pinv(J) or J^T's QR factors, armctl_la_pinv_work(3, n) */
 } armctl_sliding;
 
 /* abr_control's defaults (listed in the struct). */
