@@ -92,8 +92,9 @@ bench-codegen:
 BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
 
 # ---- bench-osc: one OSC step, C vs armctl.controllers vs the numpy baseline --
-# bench_osc_NAME links tools/bench/bench_osc.c with libNAME.a; bench_osc.py
+# $(BIN)/bench_osc_NAME links tools/bench/bench_osc.c with libNAME.a; bench_osc.py
 # times the Python API and the fixed numpy baseline and prints the three lines.
+# (A pattern rule and lazy lists: ARM_NAMES is codegen's, read in any order.)
 BENCH_OSC_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
 BENCH_OSC_BINS  = $(foreach a,$(BENCH_OSC_ARMS),$(BIN)/bench_osc_$(a))
 
@@ -108,3 +109,21 @@ bench-osc: $$(BENCH_OSC_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
 	@$(PY) tools/bench/bench_osc.py $(BENCH_OSC_ARMS)
 
 BENCH_RUNS += bench-osc
+
+# ---- bench-sliding (controllers part 2): one Cartesian Sliding step, C vs
+# armctl.controllers vs a fixed numpy baseline (bench_sliding.c / .py; same
+# shape as bench-osc).
+BENCH_SLIDING_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
+BENCH_SLIDING_BINS  = $(foreach a,$(BENCH_SLIDING_ARMS),$(BIN)/bench_sliding_$(a))
+
+$(BIN)/bench_sliding_%: tools/bench/bench_sliding.c $(BENCH_HDRS) $$(ARMS_DIR)/$$*/lib$$*.a $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$*_model $(LDFLAGS) -o $@ $< $(ARMS_DIR)/$*/lib$*.a $(BUILD)/libarmctl.a -lm
+
+ALL_TARGETS += $(BENCH_SLIDING_BINS)
+
+.PHONY: bench-sliding
+bench-sliding: $$(BENCH_SLIDING_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
+	@$(PY) tools/bench/bench_sliding.py $(BENCH_SLIDING_ARMS)
+
+BENCH_RUNS += bench-sliding
