@@ -414,15 +414,17 @@ def _evaluate(model, exprs, q, dq):
 def test_world_and_link_frame_dynamics_agree():
     """The emitted link-frame M, g, Cdq against gen.py's independent world-frame versions."""
     from codegen import gen, mjcf, sources
+    from world_dynamics import world_dynamics
     arm = mjcf.parse(sources.to_mjcf(BRANCHY), str(BRANCHY))
     m = gen.Model(arm)
+    M_world, g_world, Cdq_world = world_dynamics(m)
     n = m.n
     rng = np.random.default_rng(11)
     for _ in range(3):
         q, dq = rng.uniform(-1, 1, n), rng.normal(size=n)
         flat = lambda A: [x for row in A for x in row]  # noqa: E731
         a = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq), q, dq)
-        b = _evaluate(m, flat(m.M_world) + list(m.g_world) + list(m.Cdq_world), q, dq)
+        b = _evaluate(m, flat(M_world) + list(g_world) + list(Cdq_world), q, dq)
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
 
 

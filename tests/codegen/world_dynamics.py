@@ -5,10 +5,9 @@ rotated into world axes about the world origin, the world motion axes
 (Kinematics.S), composites from the tip, Cdq by RNEA with q'' = 0 and no
 gravity on the world twists. tests/codegen/test_codegen_smoke.py
 (test_world_and_link_frame_dynamics_agree) compares them with the emitted
-link-frame ones. gen.Model builds them at every generation only because their
-temporaries come early in the Program's numbering (see gen.py).
+link-frame ones. They add temporaries to the model's Program after generation.
 """
-from .program import ZERO, crf, imul, nmat, num, nvec, sdot
+from codegen.program import ZERO, crf, imul, nmat, num, nvec, sdot
 
 
 def mass_gravity(k):
@@ -79,3 +78,11 @@ def coriolis(k):
             F = fb if F is None else (V.add(F[0], fb[0]), V.add(F[1], fb[1]))
         Fc[bi] = F
     return [ZERO if Fc[k.jbody[i]] is None else sdot(p, k.S[i], Fc[k.jbody[i]]) for i in range(k.n)]
+
+
+def world_dynamics(k):
+    """(M, g, Cdq) in world frames of a gen.Model k."""
+    from codegen import symbolic as sym
+    with sym.building():
+        M, g = mass_gravity(k)
+        return M, g, coriolis(k)
