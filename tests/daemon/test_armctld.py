@@ -1,0 +1,145 @@
+"""armctld (issue 13): its command line and config files here; everything on
+the wire runs scenarios.py inside tests/netns-run against armsim, one fresh
+network namespace per scenario (EXPECTED lists every check a scenario must
+make, so one that stopped running fails)."""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
+ARMCTLD = BUILD / "bin" / "armctld"
+EXAMPLES = sorted((REPO / "core" / "daemon" / "examples").glob("*.conf"))
+
+REACH = {"status_first", "idle_before_target", "info_published", "reached_status", "reached_within_3s",
+         "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
+         "path_end_fk", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+EXPECTED = {
+    ("reach", "ur5"): REACH,
+    ("reach", "jaco2"): REACH,
+}
+
+
+def run_scenario(*args, timeout=120):
+    env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
+    env.pop("LCM_DEFAULT_URL", None)
+    proc = subprocess.run([str(REPO / "tests" / "netns-run"), sys.executable,
+                           str(REPO / "tests" / "daemon" / "scenarios.py")] + list(args),
+                          capture_output=True, text=True, timeout=timeout, env=env, cwd=str(REPO))
+    assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr[-2000:]}"
+    return proc, json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("scenario", sorted(EXPECTED), ids=lambda s: "-".join(s))
+def test_scenario(scenario):
+    assert ARMCTLD.exists(), f"{ARMCTLD} not built; run make"
+    proc, result = run_scenario(*scenario)
+    failed = [c for c in result["checks"] if not c[1]]
+    assert not failed, (failed, result["figures"])
+    names = {c[0] for c in result["checks"]}
+    assert names == EXPECTED[scenario], sorted(names ^ EXPECTED[scenario])
+    print(scenario, result["figures"])
+    assert proc.returncode == 0
+
+
+def armctld(*args, timeout=20):
+    return subprocess.run([str(ARMCTLD)] + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+def test_help_documents_every_option_and_default_gains():
+    p = armctld("--help")
+    assert p.returncode == 0
+    for opt in ("--arm", "--controller", "--prefix", "--clock", "--rate", "--lcm-url", "--config", "--kp",
+                "--ko", "--kv", "--ki", "--vmax", "--null-damping-kv", "--null-rest-kp", "--null-rest-kv",
+                "--rest-q", "--rest-mask", "--joint-kp", "--joint-kv", "--ctrlr-dof", "--tau-max",
+                "--tau-rate-max", "--stale-ms", "--recovery-ticks", "--ramp-ticks", "--limit-margin",
+                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--quiet"):
+        assert opt in p.stdout, opt
+    assert "kp 100, ko 100, kv 20" in p.stdout
+    assert "(default 10; 0 = off)" in p.stdout          # Damping kv
+    assert "Joint controller stiffness (default 100)" in p.stdout
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--arm", "ur5", "--kp", "-1"], "--kp: '-1' is not a finite number >= 0"),
+    (["--arm", "ur5", "--kp", "nan"], "--kp: 'nan'"),
+    (["--arm", "ur5", "--bogus", "1"], "unknown option '--bogus'"),
+    (["--arm", "ur5", "--clock", "fast"], "--clock must be realtime or lockstep, not 'fast'"),
+    (["--arm", "ur5", "--controller", "sliding"], "ENOTSUP"),
+    (["--arm", "ur5", "--controller", "pid"], "--controller must be osc, joint or floating"),
+    (["--arm", "ur5", "--rate", "0"], "--rate: '0'"),
+    (["--arm", "ur5", "--ctrlr-dof", "xq"], "--ctrlr-dof"),
+    (["--arm", "ur5", "--tau-max", "1,2"], "--tau-max has 2 values, ur5 has 6 joints"),
+    (["--arm", "ur5", "--tau-max", "500"], "above the model's limit"),
+    (["--arm", "ur5", "--rest-q", "0,0"], "--rest-q has 2 angles, ur5 has 6 joints"),
+    (["--arm", "ur5", "--stale-ms", "0"], "--stale-ms: '0'"),
+    (["--arm", "ur5", "--kp"], "--kp needs a value"),
+    (["--arm", "nosuch"], "no shipped arm of that name"),
+    (["--arm", "/nonexistent/x.xml"], "cannot read the model file"),
+    (["--kp", "1"], "--arm is required"),
+    (["--arm", "ur5", "stray"], "unexpected argument 'stray'"),
+])
+def test_bad_options_say_what_is_wrong(args, says):
+    p = armctld(*args)
+    assert p.returncode == 2, p.stderr
+    assert says in p.stderr, p.stderr
+
+
+def test_not_an_arm_library(tmp_path):
+    so = tmp_path / "libfoo.so"
+    so.write_bytes(b"not an elf")
+    p = armctld("--arm", str(so))
+    assert p.returncode == 2 and "cannot load" in p.stderr, p.stderr
+    # a real shared library without a descriptor
+    other = BUILD / "libarmctl.so"
+    link = tmp_path / "libur5.so"
+    link.symlink_to(other)
+    p = armctld("--arm", str(link))
+    assert p.returncode == 2 and "has no descriptor ur5_model" in p.stderr, p.stderr
+
+
+def test_shipped_arm_library_by_path():
+    p = armctld("--arm", str(BUILD / "arms" / "ur5" / "libur5.so"), "--lcm-url", "memq://",
+                "--duration", "0.02")
+    assert p.returncode == 0, p.stderr
+    assert "ur5 (6 joints" in p.stderr
+
+
+@pytest.mark.parametrize("conf", EXAMPLES, ids=lambda p: p.name)
+def test_example_configs_run(conf):
+    # memq: in-process only; a short realtime run proves the file is complete and valid
+    p = armctld("--config", str(conf), "--lcm-url", "memq://", "--duration", "0.05")
+    assert p.returncode == 0, p.stderr
+    assert "controller " + conf.stem in p.stderr, p.stderr
+
+
+def test_examples_cover_every_controller():
+    assert {p.stem for p in EXAMPLES} == {"osc", "joint", "floating"}
+
+
+@pytest.mark.parametrize("text,says", [
+    ("[armctld]\nkp=abc\n", "key kp: --kp: 'abc'"),
+    ("[armctld]\nbogus=1\n", "key bogus: unknown option '--bogus'"),
+    ("[armctl]\nkp=1\n", "unknown group [armctl]"),
+    ("not a key file\n", "--config"),
+])
+def test_bad_config_files(tmp_path, text, says):
+    f = tmp_path / "bad.conf"
+    f.write_text(text)
+    p = armctld("--arm", "ur5", "--config", str(f))
+    assert p.returncode == 2 and says in p.stderr, p.stderr
+
+
+def test_command_line_overrides_config(tmp_path):
+    f = tmp_path / "c.conf"
+    f.write_text("[armctld]\narm=nosuch\nrate=100\n")
+    # the file's arm is replaced by the command line's, wherever --config is
+    p = armctld("--arm", "ur5", "--config", str(f), "--lcm-url", "memq://", "--duration", "0.05")
+    assert p.returncode == 0, p.stderr
+    assert "at 100 Hz" in p.stderr
+    p = armctld("--config", str(f), "--lcm-url", "memq://", "--duration", "0.05")
+    assert p.returncode == 2 and "nosuch" in p.stderr
