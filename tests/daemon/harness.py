@@ -91,8 +91,11 @@ class Bus:
             self.bad.append(str(e))
 
     def _state(self, ch, data):
-        self.state = msgs.decode(msgs.state_t, data)
-        self.states += 1
+        try:
+            self.state = msgs.decode(msgs.state_t, data)
+            self.states += 1
+        except msgs.DecodeError:   # a scenario's own malformed STATEs
+            pass
 
     def _command(self, ch, data):
         if self.keep_commands:
@@ -102,7 +105,7 @@ class Bus:
         self.drivers.append((time.monotonic(), msgs.decode(msgs.driver_status_t, data)))
 
     def _info(self, ch, data):
-        self.infos.append(msgs.arm_info_t.decode(data))
+        self.infos.append(msgs.normalize(msgs.arm_info_t.decode(data)))
 
     def pump(self, seconds, until=None):
         end = time.monotonic() + seconds

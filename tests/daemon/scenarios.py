@@ -163,6 +163,468 @@ def path_request(a, b, max_velocity=0.3):
     return p
 
 
+
+def counters(s):
+    return {r: getattr(s, "rejected_" + r) for r in REASONS}
+
+
+def wait_running_target(bus, arm, P, dof=(1, 1, 1, 0, 0, 0), step=(0.1, -0.2, -0.2)):
+    """First STATUS with a state, then a task TARGET 0.3 m away; returns the target."""
+    if not bus.wait_status(lambda s: s.state_seq >= 0, 20):
+        return None
+    x0, q0 = H.ee_pose(arm, bus.state.q)
+    t = H.task_target(np.asarray(x0) + np.array(step), None, dof=dof)
+    bus.send("TARGET", t)
+    bus.wait_status(lambda s: s.mode == S.MODE_RUNNING, 5)
+    return t
+
+
+def malformed():
+    """Every channel the daemon reads, every way a message can be wrong."""
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "MAL"
+    try:
+        start_pair(procs, "ur5", P, "lockstep")
+        bus = H.Bus(P, keep_commands=False)
+        t = wait_running_target(bus, arm, P)
+        if not check("running", t is not None and bus.status().mode == S.MODE_RUNNING, bus.status()):
+            return
+        goal = np.array(t.position)
+        st0 = bus.status()
+        tick0 = st0.transition_tick
+        before = counters(st0)
+        expect = {r: 0 for r in REASONS}
+        rnd = random.Random(13)
+
+        def inject(kind, data, reason):
+            bus.raw(kind, data)
+            expect[reason] += 1
+
+        def bad_fp(msg):
+            data = bytearray(msg.encode())
+            data[0] ^= 0x55
+            return bytes(data)
+
+        valid = {}
+        # ---- STATE (the daemon's newest state is armsim's; these are all invalid)
+        s = msgs.state_t()
+        s.seq, s.utime, s.n = 10 ** 9, 10 ** 12, 6
+        s.q, s.dq, s.tau = [0.0] * 16, [0.0] * 16, [0.0] * 16
+        enc = s.encode()
+        inject("STATE", bytes(rnd.getrandbits(8) for _ in range(len(enc))), "fingerprint")
+        inject("STATE", bytes(rnd.getrandbits(8) for _ in range(5)), "size")
+        inject("STATE", enc[:-3], "size")
+        inject("STATE", enc + b"\0", "size")
+        inject("STATE", bad_fp(s), "fingerprint")
+        inject("STATE", msgs.control_t().encode(), "fingerprint")
+        for field, val, reason in (("q", float("nan"), "nonfinite"), ("dq", float("inf"), "nonfinite"),
+                                   ("q", 1e6, "range"), ("n", 5, "joint_count"), ("n", 0, "joint_count")):
+            m = msgs.decode(msgs.state_t, enc)
+            if field == "n":
+                m.n = val
+            else:
+                getattr(m, field)[2] = val
+            inject("STATE", m.encode(), reason)
+        old = msgs.decode(msgs.state_t, enc)
+        old.seq, old.utime = 0, 0          # goes back, within the stale timeout
+        old.q = list(bus.state.q)
+        inject("STATE", old.encode(), "order")
+        # ---- TARGET
+        tt = H.task_target(goal)
+        inject("TARGET", bytes(rnd.getrandbits(8) for _ in range(len(tt.encode()))), "fingerprint")
+        inject("TARGET", tt.encode()[:40], "size")
+        inject("TARGET", bad_fp(tt), "fingerprint")
+        for mod, reason in ((lambda m: m.position.__setitem__(0, float("nan")), "nonfinite"),
+                            (lambda m: m.position.__setitem__(1, 1e6), "range"),
+                            (lambda m: setattr(m, "kind", 9), "invalid"),
+                            (lambda m: setattr(m, "ctrlr_dof", [False] * 6), "invalid"),
+                            (lambda m: setattr(m, "ref_frame", 500), "range")):
+            m = H.task_target(goal)
+            mod(m)
+            m.seq = bus.next_seq("TARGET")
+            inject("TARGET", m.encode(), reason)
+        jt = H.joint_target([0.0] * 6)      # a joint target for OSC: invalid
+        jt.seq = bus.next_seq("TARGET")
+        inject("TARGET", jt.encode(), "invalid")
+        jt = H.joint_target([0.0] * 5)
+        jt.seq = bus.next_seq("TARGET")
+        inject("TARGET", jt.encode(), "joint_count")
+        m = H.task_target(goal)
+        m.seq = 1                           # older than every client seq
+        inject("TARGET", m.encode(), "order")
+        # ---- PATH (a valid one first, to the same goal, so its seq is the last accepted)
+        p = path_request(goal, goal + np.array([1e-4, 0, 0]), 0.1)
+        p.start_from_current = True
+        bus.send("PATH", p)
+        valid["PATH"] = p.seq
+        inject("PATH", bytes(rnd.getrandbits(8) for _ in range(300)), "fingerprint")  # checked before the size
+        inject("PATH", bad_fp(p), "fingerprint")
+        for mod, reason in ((lambda m: m.target_position.__setitem__(0, float("inf")), "nonfinite"),
+                            (lambda m: m.target_position.__setitem__(0, 1e7), "range"),
+                            (lambda m: setattr(m, "max_velocity", -1.0), "range"),
+                            (lambda m: setattr(m, "pos_profile", 42), "invalid")):
+            m = path_request(goal, goal, 0.1)
+            m.start_from_current = True
+            mod(m)
+            m.seq = bus.next_seq("PATH")
+            inject("PATH", m.encode(), reason)
+        m = path_request(goal, goal, 0.1)
+        m.seq = p.seq                       # not newer than the last accepted
+        inject("PATH", m.encode(), "order")
+        # ---- GAINS (valid copy of the defaults first)
+        bus.pump(1.5, lambda: bus.infos)
+        g = bus.infos[-1].gains
+        g.seq = 0
+        bus.send("GAINS", g)
+        valid["GAINS"] = g.seq
+        genc = g.encode()
+        inject("GAINS", genc[:-1], "size")
+        inject("GAINS", bad_fp(g), "fingerprint")
+        for field, val, reason in (("kp", float("nan"), "nonfinite"), ("kv", -1.0, "range"),
+                                   ("kp", 1e12, "range"), ("n", 4, "joint_count")):
+            m = msgs.decode(msgs.gains_t, genc)
+            setattr(m, field, val)
+            m.seq = bus.next_seq("GAINS")
+            inject("GAINS", m.encode(), reason)
+        m = msgs.decode(msgs.gains_t, genc)
+        inject("GAINS", m.encode(), "order")   # same seq as the accepted one
+        # ---- CONTROL
+        c = H.control(msgs.control_t.OP_RESET_INTEGRATOR)
+        bus.send("CONTROL", c)
+        inject("CONTROL", b"\x01\x02", "size")
+        inject("CONTROL", bad_fp(c), "fingerprint")
+        for op, ctl, reason in ((0, 0, "invalid"), (99, 0, "invalid"), (4, 17, "invalid"),
+                                (4, msgs.control_t.CONTROLLER_SLIDING, "invalid")):
+            m = H.control(op, ctl)
+            m.seq = bus.next_seq("CONTROL")
+            inject("CONTROL", m.encode(), reason)
+        m = H.control(msgs.control_t.OP_STOP)
+        m.seq = c.seq                           # an old STOP must not stop the arm
+        inject("CONTROL", m.encode(), "order")
+        # ---- OBSTACLES
+        o = msgs.obstacles_t()
+        o.n, o.center, o.radius = 1, [[0.5, 0.5, 0.5]] + [[0.0] * 3] * 15, [0.1] + [0.0] * 15
+        bus.send("OBSTACLES", o)
+        inject("OBSTACLES", o.encode()[:-8], "size")
+        inject("OBSTACLES", bad_fp(o), "fingerprint")
+        for mod, reason in ((lambda m: m.center[0].__setitem__(0, float("nan")), "nonfinite"),
+                            (lambda m: m.radius.__setitem__(0, -1.0), "range"),
+                            (lambda m: setattr(m, "n", 17), "range")):
+            m = msgs.decode(msgs.obstacles_t, o.encode())
+            m.center = [list(x) for x in m.center]
+            mod(m)
+            m.seq = bus.next_seq("OBSTACLES")
+            inject("OBSTACLES", m.encode(), reason)
+        m = msgs.decode(msgs.obstacles_t, o.encode())
+        inject("OBSTACLES", m.encode(), "order")
+        total = sum(expect.values())
+        ok = bus.wait_status(lambda s: sum(counters(s).values()) - sum(before.values()) >= total, 10)
+        bus.pump(0.3)
+        st = bus.status()
+        got = {r: counters(st)[r] - before[r] for r in REASONS}
+        FIG["malformed_sent"] = total
+        for r in REASONS:
+            check("counted_" + r, got[r] == expect[r], f"got {got[r]} expected {expect[r]}")
+        modes = {s.mode for _, s in bus.statuses if s.seq >= st0.seq}
+        check("no_mode_change", modes == {S.MODE_RUNNING} and st.transition_tick == tick0,
+              (modes, st.transition_tick, tick0))
+        check("valid_ones_accepted", st.path_seq == valid["PATH"] and st.gains_seq == valid["GAINS"]
+              and st.control_seq == c.seq, (st.path_seq, st.gains_seq, st.control_seq))
+        check("last_reject_channel", st.last_reject_channel == S.CHANNEL_OBSTACLES and
+              st.last_reject_reason == S.REASON_ORDER, (st.last_reject_channel, st.last_reject_reason))
+        ok = bus.wait_status(lambda s: s.error_pos < 1e-3 and s.path_step >= s.path_steps - 1, 30)
+        x, _ = H.ee_pose(arm, bus.state.q)
+        check("still_reaches", ok and np.linalg.norm(x - goal) < 1.2e-3, (bus.status().error_pos,
+                                                                            np.linalg.norm(x - goal)))
+        bus.pump(1.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
+        check("obstacles_in_info", bus.infos and bus.infos[-1].obstacles.seq == o.seq and
+              bus.infos[-1].obstacles.n == 1, bus.infos and bus.infos[-1].obstacles.seq)
+        check("daemon_alive", procs.procs[1].poll() is None, procs.procs[1].poll())
+    finally:
+        procs.close()
+
+
+def torque_steps(cmds):
+    """Largest |tau_k - tau_{k-1}| over consecutive TORQUE commands."""
+    worst = 0.0
+    for (_, a), (_, b) in zip(cmds, cmds[1:]):
+        if a.mode == b.mode == msgs.command_t.MODE_TORQUE and b.seq == a.seq + 1:
+            worst = max(worst, max(abs(x - y) for x, y in zip(a.tau[:a.n], b.tau[:b.n])))
+    return worst
+
+
+def control():
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "CTL"
+    rate_max = 2000.0
+    try:
+        start_pair(procs, "ur5", P, "lockstep", d_extra=["--tau-rate-max", str(rate_max)])
+        bus = H.Bus(P)
+        t = wait_running_target(bus, arm, P)
+        check("running", t is not None and bus.status().mode == S.MODE_RUNNING, bus.status())
+        bus.pump(0.5)
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_STOP))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_STOPPED and s.control_seq == c.seq, 5)
+        check("stop_stopped", ok, bus.status().mode)
+        n0 = len(bus.commands)
+        bus.pump(0.3)
+        after = [m for _, m in bus.commands[n0 + 2:]]
+        check("stop_hold_commands", len(after) > 10 and all(m.mode == msgs.command_t.MODE_HOLD for m in after),
+              len(after))
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_RESUME))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.control_seq == c.seq, 5)
+        check("resume_running", ok and bus.status().prev_mode == S.MODE_STOPPED, bus.status().mode)
+        ok = bus.wait_status(lambda s: s.error_pos < 1e-3, 30)
+        check("resume_reaches", ok, bus.status().error_pos)
+        # switch OSC -> joint: the joint controller holds where the arm is
+        n_switch = len(bus.commands)
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_SWITCH_CONTROLLER, msgs.control_t.CONTROLLER_JOINT))
+        ok = bus.wait_status(lambda s: s.controller == msgs.control_t.CONTROLLER_JOINT and s.control_seq == c.seq, 5)
+        check("switch_joint", ok and bus.status().mode == S.MODE_RUNNING, bus.status().controller)
+        bus.pump(0.3)
+        rej0 = bus.status().rejected_invalid
+        bus.send("TARGET", H.task_target(t.position))        # task target for Joint: invalid
+        q_now = np.array(bus.state.q[:6])
+        qg = q_now + np.where(q_now > 0, -0.15, 0.15)      # towards 0: inside every joint's range
+        jt = bus.send("TARGET", H.joint_target(qg))
+        ok = bus.wait_status(lambda s: s.target_seq == jt.seq and s.error_joint < 0.01, 30)
+        check("joint_target_reached", ok, bus.status().error_joint)
+        check("task_target_invalid_for_joint", bus.status().rejected_invalid == rej0 + 1,
+              bus.status().rejected_invalid - rej0)
+        wrapped = (np.array(bus.state.q[:6]) - qg + np.pi) % (2 * np.pi) - np.pi   # Joint wraps its error
+        check("joint_fk", np.max(np.abs(wrapped)) < 0.01, bus.state.q)
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_SWITCH_CONTROLLER, msgs.control_t.CONTROLLER_OSC))
+        ok = bus.wait_status(lambda s: s.controller == msgs.control_t.CONTROLLER_OSC and s.control_seq == c.seq, 5)
+        bus.pump(0.5)
+        check("switch_osc_holds", ok and bus.status().mode == S.MODE_RUNNING and bus.status().error_pos < 5e-3,
+              bus.status().error_pos)
+        worst = torque_steps(bus.commands[n_switch:])
+        FIG["switch_max_torque_step"] = round(worst, 4)
+        check("switch_torque_step_limited", worst <= rate_max * 1e-3 + 1e-9, worst)
+        check("torque_changes", worst > 0, worst)
+        # floating: no target at all
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_SWITCH_CONTROLLER,
+                                          msgs.control_t.CONTROLLER_FLOATING))
+        ok = bus.wait_status(lambda s: s.controller == 0 and s.mode == S.MODE_IDLE, 5)
+        check("switch_floating_idle", ok, bus.status().mode)
+        rej0 = bus.status().rejected_invalid
+        bus.send("TARGET", H.task_target(t.position))
+        bus.send("TARGET", H.joint_target(qg))
+        ok = bus.wait_status(lambda s: s.rejected_invalid == rej0 + 2, 5)
+        check("floating_rejects_targets", ok and bus.status().mode == S.MODE_IDLE, bus.status().rejected_invalid)
+        check("all_torques_limited", torque_steps(bus.commands) <= rate_max * 1e-3 + 1e-9, torque_steps(bus.commands))
+        tau_max = np.array(arm.tau_max)
+        check("all_torques_saturated_finite", all(
+            all(math.isfinite(x) for x in m.tau) and np.all(np.abs(m.tau[:6]) <= tau_max + 1e-9)
+            for _, m in bus.commands), "")
+    finally:
+        procs.close()
+
+
+def stale():
+    """Realtime: armsim killed and restarted, then the daemon killed."""
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "STL"
+    stale_ms, rate = 50, 1000
+    try:
+        sim, d = start_pair(procs, "ur5", P, "realtime",
+                            d_extra=["--stale-ms", str(stale_ms), "--rate", str(rate)])
+        bus = H.Bus(P)
+        t = wait_running_target(bus, arm, P)
+        check("running", t is not None and bus.status().mode == S.MODE_RUNNING, bus.status())
+        # realtime statistics over a few seconds (overruns and lost states reported, not asserted zero)
+        n0, s0 = len(bus.commands), bus.status()
+        w0 = time.monotonic()
+        bus.pump(3.0)
+        s1 = bus.status()
+        cmds = [m for _, m in bus.commands[n0:]]
+        seqs = [m.state_seq for m in cmds]
+        gaps = sum(max(0, b - a - 1) for a, b in zip(seqs, seqs[1:]))
+        FIG["rt_ticks"] = s1.ticks - s0.ticks
+        FIG["rt_overruns"] = s1.overruns
+        FIG["rt_lost_states"] = gaps
+        FIG["rt_compute_median_us"] = round(s1.compute_median_us, 2)
+        FIG["rt_jitter_median_us"] = round(s1.jitter_median_us, 2)
+        FIG["rt_jitter_max_us"] = round(s1.jitter_max_us, 2)
+        FIG["rt_period_mean_us"] = round(s1.period_mean_us, 2)
+        dt = time.monotonic() - w0
+        check("rt_tick_rate", abs((s1.ticks - s0.ticks) / dt - rate) < 0.1 * rate, (s1.ticks - s0.ticks) / dt)
+        check("rt_stats_consistent", s1.period_us == 1e6 / rate and abs(s1.period_mean_us - s1.period_us) < 100
+              and 0 < s1.compute_median_us <= s1.compute_max_us and s1.jitter_median_us <= s1.jitter_max_us
+              and s1.stats_window_ticks == 1024 and 0 <= s1.overruns <= s1.ticks, s1)
+        check("rt_commands_answer_states", len(cmds) > 0.5 * (s1.ticks - s0.ticks) and
+              all(b >= a for a, b in zip(seqs, seqs[1:])), (len(cmds), gaps))
+        # kill the simulator: stale -> HOLD
+        procs.stop(sim, signal.SIGKILL)
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_HOLD, 5)
+        st = bus.status()
+        age = st.transition_state_age_us
+        FIG["stale_transition_age_us"] = age
+        check("stale_hold", ok and st.fault == S.FAULT_STATE_STALE, (st.mode, st.fault))
+        check("stale_age_window", stale_ms * 1000 <= age <= stale_ms * 1000 + 3 * 1e6 / rate, age)
+        n0 = len(bus.commands)
+        bus.pump(0.2)
+        check("hold_commands", len(bus.commands) > n0 and
+              all(m.mode == msgs.command_t.MODE_HOLD for _, m in bus.commands[n0:]), len(bus.commands) - n0)
+        # restart: a new session (seq and utime from 0), RUNNING again by itself
+        sim = H.armsim(procs, "ur5", P, "realtime")
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING, 10)
+        st = bus.status()
+        check("restart_running", ok and st.prev_mode == S.MODE_HOLD, st.mode)
+        check("fault_latched", st.fault == S.FAULT_STATE_STALE, st.fault)
+        check("new_session_accepted", st.state_seq < 5000, st.state_seq)
+        ok = bus.wait_status(lambda s: s.error_pos < 1e-3, 20)
+        check("reaches_after_restart", ok, bus.status().error_pos)
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_CLEAR_FAULT))
+        ok = bus.wait_status(lambda s: s.control_seq == c.seq, 5)
+        check("clear_fault", ok and bus.status().fault == S.FAULT_NONE and bus.status().mode == S.MODE_RUNNING,
+              bus.status().fault)
+        # kill the daemon: armsim's watchdog trips
+        bus.pump(0.5)
+        trips0 = bus.drivers[-1][1].watchdog_trips
+        wd = bus.drivers[-1][1].watchdog_us
+        kill_t = time.monotonic()
+        procs.stop(d, signal.SIGKILL)
+        ok = bus.pump(3, lambda: bus.drivers and bus.drivers[-1][1].watchdog_trips > trips0)
+        dr = bus.drivers[-1][1]
+        delay = dr.last_trip_wall_us * 1e-6 - kill_t
+        FIG["driver_trip_after_kill_ms"] = round(delay * 1e3, 2)
+        check("driver_watchdog_trip", ok and dr.mode == msgs.driver_status_t.MODE_SAFE and
+              dr.safe_cause == msgs.driver_status_t.CAUSE_WATCHDOG, (dr.mode, dr.safe_cause))
+        check("driver_trip_time", wd * 1e-6 - 0.01 <= delay <= wd * 1e-6 + 0.05, delay)
+    finally:
+        procs.close()
+
+
+def userarm():
+    """A model file neither armsim nor armctld was built with."""
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="armctld-user-"))
+    procs = H.Procs()
+    try:
+        src = (H.REPO / "sim" / "models" / "ur5.xml").read_text()
+        assert 'mass="2.275"' in src
+        model = tmp / "ur5mod.xml"
+        model.write_text(src.replace('mass="2.275"', 'mass="2.6"'))
+        env = {"ARMCTL_CACHE": str(tmp / "cache")}
+        os.environ.update(env)
+        arm = H.arms.load(str(model))
+        P = "UMOD"
+        sim = H.armsim(procs, str(model), P, "lockstep")
+        d = H.armctld(procs, str(model), P, "lockstep", env=env)
+        bus = H.Bus(P, keep_commands=False)
+        ok = bus.pump(60, lambda: bus.infos)
+        info = bus.infos[-1] if bus.infos else None
+        ref = H.arms.load("ur5")
+        check("info_user_model", ok and info.arm_name == "ur5mod" and info.model_path == str(model) and
+              info.model_path == model.name and info.model_hash == arm.source_hash != ref.source_hash,
+              info and (info.arm_name, info.model_path))
+        t = wait_running_target(bus, arm, P)
+        ok = t is not None and bus.wait_status(lambda s: s.error_pos < 1e-3, 30)
+        x, _ = H.ee_pose(arm, bus.state.q)
+        check("user_arm_reaches", ok and np.linalg.norm(x - np.array(t.position)) < 1e-3, bus.status().error_pos)
+        # the daemon really runs the perturbed model: gravity torque differs from ur5's
+        g_user, g_ref = arm.g(bus.state.q[:6]), ref.g(bus.state.q[:6])
+        check("model_differs", np.max(np.abs(g_user - g_ref)) > 0.1, np.max(np.abs(g_user - g_ref)))
+    finally:
+        procs.close()
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def twoarms():
+    procs = H.Procs()
+    try:
+        arms_ = {"A": "ur5", "B": "jaco2"}
+        for P, a in arms_.items():
+            start_pair(procs, a, "TWO" + P, "lockstep")
+        import lcm
+        lc = lcm.LCM()
+        buses = {P: H.Bus("TWO" + P, lc=lc, keep_commands=False) for P in arms_}
+        models = {P: H.arms.load(a) for P, a in arms_.items()}
+        end = time.monotonic() + 20
+        while time.monotonic() < end and not all(b.status() and b.status().state_seq >= 0 for b in buses.values()):
+            buses["A"].pump(0.05)
+        goals = {}
+        for P, b in buses.items():
+            x0, _ = H.ee_pose(models[P], b.state.q)
+            goals[P] = x0 + np.array([0.1, -0.2, -0.2])
+            b.send("TARGET", H.task_target(goals[P]))
+        end = time.monotonic() + 40
+        done = lambda: all(b.status().mode == S.MODE_RUNNING and b.status().error_pos < 1e-3 for b in buses.values())
+        while time.monotonic() < end and not done():
+            buses["A"].pump(0.05)
+        for P, b in buses.items():
+            x, _ = H.ee_pose(models[P], b.state.q)
+            check("reached_" + arms_[P], np.linalg.norm(x - goals[P]) < 1e-3 and b.status().error_pos < 1e-3,
+                  (b.status().error_pos, np.linalg.norm(x - goals[P])))
+            check("own_prefix_" + arms_[P], b.infos and b.infos[-1].arm_name == arms_[P], "")
+    finally:
+        procs.close()
+
+
+def alloc():
+    """The tick thread allocates nothing after start-up (LD_PRELOAD counter)."""
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "ALC"
+    out = tempfile.mktemp(prefix="tick-alloc-")
+    so = str(H.BUILD / "tests" / "daemon" / "libtick_alloc.so")
+    try:
+        d = H.armctld(procs, "ur5", P, "lockstep", env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
+                                                          "TICK_ALLOC_SKIP": "50"})
+        bus = H.Bus(P, keep_commands=False)
+        bus.pump(10, lambda: bus.status() is not None)
+
+        def every_channel(goal, ctl_seq_ops):
+            bus.send("TARGET", H.task_target(goal))
+            pr = path_request(goal, goal, 0.2)
+            pr.start_from_current = True
+            pr.pos_profile, pr.n_sample_points = pr.POS_SIN_CURVE, 1000
+            pr.sin_axes = [True, False, False]
+            bus.send("PATH", pr)
+            bus.pump(1, lambda: bus.infos)
+            g = bus.infos[-1].gains
+            g.seq = 0
+            bus.send("GAINS", g)
+            for op, ctl in ctl_seq_ops:
+                bus.send("CONTROL", H.control(op, ctl))
+            o = msgs.obstacles_t()
+            bus.send("OBSTACLES", o)
+            bus.raw("TARGET", b"junk")
+            bus.raw("STATE", b"junk")
+        # before any state: the daemon handles one message per channel (liblcm
+        # caches each channel name on first sight, an allocation of its own)
+        every_channel([0.3, 0.0, 0.5], [(msgs.control_t.OP_RESET_INTEGRATOR, 0)])
+        bus.pump(0.3)
+        H.armsim(procs, "ur5", P, "lockstep")
+        bus.wait_status(lambda s: s.ticks > 200, 20)
+        x0, _ = H.ee_pose(arm, bus.state.q)
+        # the counted window: every kind of input, planning, a switch and back, stop/resume
+        C = msgs.control_t
+        every_channel(x0 + np.array([0.1, -0.2, -0.2]),
+                      [(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_JOINT), (C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC),
+                       (C.OP_STOP, 0), (C.OP_RESUME, 0), (C.OP_CLEAR_FAULT, 0)])
+        bus.send("TARGET", H.task_target(x0 + np.array([0.1, -0.2, -0.2])))
+        bus.wait_status(lambda s: s.error_pos < 1e-3 and s.mode == S.MODE_RUNNING, 30)
+        bus.pump(1.2)   # an INFO at 1 Hz in the window too
+        st = bus.status()
+        rc = procs.stop(d)
+        text = pathlib.Path(out).read_text() if os.path.exists(out) else ""
+        fields = dict(kv.split("=") for kv in text.split())
+        FIG.update({"alloc_" + k: int(v) for k, v in fields.items()})
+        check("alloc_report", rc == 0 and fields and int(fields["window_commands"]) > 1000, (rc, text))
+        check("alloc_window_zero", fields and int(fields["window_allocs"]) == 0, text)
+        check("alloc_interposer_counts", fields and int(fields["main_allocs"]) > 0, text)
+        check("alloc_run_did_work", st.ticks > 1000 and st.rejected_size >= 2 and st.error_pos < 1e-3,
+              (st.ticks, st.rejected_size, st.error_pos, st.mode, st.controller, st.target_seq, st.fault))
+    finally:
+        procs.close()
+        if os.path.exists(out):
+            os.unlink(out)
+
+
 def main():
     H.require_netns()
     name = sys.argv[1]

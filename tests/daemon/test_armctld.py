@@ -18,9 +18,23 @@ EXAMPLES = sorted((REPO / "core" / "daemon" / "examples").glob("*.conf"))
 REACH = {"status_first", "idle_before_target", "info_published", "reached_status", "reached_within_3s",
          "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
          "path_end_fk", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 EXPECTED = {
     ("reach", "ur5"): REACH,
     ("reach", "jaco2"): REACH,
+    ("malformed",): {"running", "no_mode_change", "valid_ones_accepted", "last_reject_channel",
+                     "still_reaches", "obstacles_in_info", "daemon_alive"} | {"counted_" + r for r in REASONS},
+    ("control",): {"running", "stop_stopped", "stop_hold_commands", "resume_running", "resume_reaches",
+                   "switch_joint", "joint_target_reached", "task_target_invalid_for_joint", "joint_fk",
+                   "switch_osc_holds", "switch_torque_step_limited", "torque_changes", "switch_floating_idle",
+                   "floating_rejects_targets", "all_torques_limited", "all_torques_saturated_finite"},
+    ("stale",): {"running", "rt_tick_rate", "rt_stats_consistent", "rt_commands_answer_states", "stale_hold",
+                 "stale_age_window", "hold_commands", "restart_running", "fault_latched",
+                 "new_session_accepted", "reaches_after_restart", "clear_fault", "driver_watchdog_trip",
+                 "driver_trip_time"},
+    ("userarm",): {"info_user_model", "user_arm_reaches", "model_differs"},
+    ("twoarms",): {"reached_ur5", "reached_jaco2", "own_prefix_ur5", "own_prefix_jaco2"},
+    ("alloc",): {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"},
 }
 
 
