@@ -87,6 +87,14 @@ int main(int argc, char **argv)
         rc = 1;
         goto out;
     }
+    if (d->cfg.jitter_file[0]) {
+        d->stats.jitter_hist = calloc(ARMCTLD_JITTER_BINS, sizeof(int64_t));
+        if (!d->stats.jitter_hist) {
+            fprintf(stderr, "armctld: out of memory\n");
+            rc = 1;
+            goto out;
+        }
+    }
     if (armctld_io_open(d, err, sizeof err)) {
         fprintf(stderr, "armctld: %s\n", err);
         rc = 2;
@@ -106,6 +114,10 @@ int main(int argc, char **argv)
     armctld_io_publish_info(d, 0);
     armctld_io_publish_status(d, 0, armctld_wall_us());
     rc = armctld_loop_run(d, &g_stop);
+    if (d->stats.jitter_hist && armctld_loop_write_jitter(d, d->cfg.jitter_file)) {
+        fprintf(stderr, "armctld: --jitter-histogram: cannot write %s\n", d->cfg.jitter_file);
+        rc = 1;
+    }
     if (!d->cfg.quiet)
         fprintf(stderr, "armctld: exit after %lld ticks, %lld overruns, %lld commands, fault %d\n",
                 (long long)d->ticks, (long long)d->overruns, (long long)d->cmd_seq, d->fault);
@@ -113,6 +125,7 @@ out:
     armctld_io_close(d);
     armctld_ctrl_free(d);
     free(d->info_buf);
+    free(d->stats.jitter_hist);
     armctld_arm_close(&d->arm);
     free(d);
     return rc;

@@ -37,6 +37,7 @@
 #define ARMCTLD_STATUS_PERIOD_US 100000   /* STATUS at 10 Hz (and on every mode change) */
 #define ARMCTLD_INFO_PERIOD_US 1000000    /* INFO at 1 Hz (and on every change) */
 #define ARMCTLD_PATH_POINTS_MAX ARMLCM_PATH_REQUEST_T_MAX_SAMPLE_POINTS
+#define ARMCTLD_JITTER_BINS 20000         /* 1 us bins of the --jitter-histogram (last = overflow) */
 
 /* Controller ids are control_t's. */
 #define ARMCTLD_FLOATING ARMLCM_CONTROL_T_CONTROLLER_FLOATING
@@ -78,6 +79,7 @@ typedef struct armctld_config {
     int sched_fifo;            /* SCHED_FIFO priority, 0 = do not ask */
     int mlock;                 /* mlockall(MCL_CURRENT | MCL_FUTURE) */
     double duration;           /* exit after this many seconds of control clock (< 0: run) */
+    char jitter_file[512];     /* "" or where to write the whole run's jitter histogram at exit */
     int quiet;
 } armctld_config;
 
@@ -148,6 +150,7 @@ typedef struct armctld_stats {
     double period_us[ARMCTLD_STATS_WINDOW];
     double scratch[ARMCTLD_STATS_WINDOW];   /* for medians */
     int n, head;
+    int64_t *jitter_hist;      /* (ARMCTLD_JITTER_BINS) whole run, only with --jitter-histogram */
 } armctld_stats;
 
 typedef struct armctld {
@@ -285,6 +288,8 @@ void armctld_io_publish_info(armctld *d, int64_t now_us);
 int64_t armctld_wall_us(void);
 /* Run until *stop or the duration; then publish the final HOLD. */
 int armctld_loop_run(armctld *d, volatile sig_atomic_t *stop);
+/* Write the jitter histogram (--jitter-histogram) to path: "jitter_us count" lines. */
+int armctld_loop_write_jitter(const armctld *d, const char *path);
 /* One control tick on the newest state at control time now_us. */
 void armctld_loop_tick(armctld *d, int64_t now_us, int64_t wall_us, int64_t jitter_us);
 

@@ -27,7 +27,8 @@ void armctld_cli_usage(FILE *f)
         "  --lcm-url URL         LCM provider (default $LCM_DEFAULT_URL, else LCM's default)\n"
         "  --config FILE         GKeyFile with group [armctld] and these option names as keys\n"
         "                        (examples: core/daemon/examples/); the command line overrides it\n"
-        "\n"
+        "\n");
+    fprintf(f,
         "Gains (a GAINS message replaces them all at run time; INFO shows those in effect):\n"
         "  --kp K --ko K --kv K  OSC position / orientation stiffness (1/s^2) and damping (1/s);\n"
         "                        default kp 100, ko 100, kv 20\n"
@@ -43,7 +44,8 @@ void armctld_cli_usage(FILE *f)
         "  --joint-kv K          Joint controller damping (default 20)\n"
         "  --ctrlr-dof SET       task DOF a TARGET / PATH may control, letters of xyzabg\n"
         "                        (default xyzabg; a target asking for more is rejected, invalid)\n"
-        "\n"
+        "\n");
+    fprintf(f,
         "Safety (DESIGN.md \"Safety\"):\n"
         "  --tau-max T|T1,...    torque limit, N.m, one for all joints or one per joint, at most\n"
         "                        the model's (default the model's tau_max)\n"
@@ -56,14 +58,18 @@ void armctld_cli_usage(FILE *f)
         "  --limit-margin R      q beyond the model's joint limits by more than R rad -> HOLD\n"
         "                        (default 0.05; MuJoCo's soft limits let q pass slightly)\n"
         "  --max-overruns N      N consecutive tick overruns -> HOLD (default 0 = never)\n"
-        "\n"
+        "\n");
+    fprintf(f,
         "Process:\n"
         "  --sched-fifo PRIO     realtime: ask for SCHED_FIFO at PRIO (a warning if not permitted)\n"
         "  --mlock               mlockall(MCL_CURRENT|MCL_FUTURE) (a warning if not permitted)\n"
         "  --duration S          exit after S seconds of control clock (default: until a signal)\n"
+        "  --jitter-histogram F  realtime: at exit, write the whole run's wake-up jitter histogram\n"
+        "                        to F (\"jitter_us count\" lines, 1 us bins; STATUS covers a window)\n"
         "  --quiet               no start/exit lines on stderr\n"
         "  --help                this text\n"
-        "\n"
+        "\n");
+    fprintf(f,
         "Modes: IDLE (no target: gravity compensation plus damping), RUNNING, HOLD (stale state,\n"
         "non-finite output, q outside the limits, controller error: HOLD commands; a stale HOLD\n"
         "ends by itself after --recovery-ticks fresh ticks, any other after CONTROL clear_fault\n"

@@ -252,6 +252,10 @@ int armctld_config_set(armctld_config *c, const char *name, const char *v, char 
     } else if (!strcmp(name, "sched-fifo")) {
         if (!integer(v, 0, 99, &c->sched_fifo))
             FAIL("--sched-fifo: '%s' is not a priority in [0, 99]", v);
+    } else if (!strcmp(name, "jitter-histogram")) {
+        if (!*v || strlen(v) >= sizeof c->jitter_file)
+            FAIL("--jitter-histogram: '%s' is empty or too long", v);
+        strcpy(c->jitter_file, v);
     } else if (!strcmp(name, "duration")) {
         if (!num(v, &x) || !(x > 0))
             FAIL("--duration: '%s' is not a time > 0 (s)", v);

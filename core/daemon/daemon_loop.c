@@ -33,6 +33,10 @@ int64_t armctld_wall_us(void)
 
 static void stats_add(armctld_stats *st, double compute, double jitter, double period)
 {
+    if (st->jitter_hist) {
+        int64_t b = (int64_t)jitter;
+        st->jitter_hist[b < 0 ? 0 : b >= ARMCTLD_JITTER_BINS ? ARMCTLD_JITTER_BINS - 1 : b]++;
+    }
     st->compute_us[st->head] = compute;
     st->jitter_us[st->head] = jitter;
     st->period_us[st->head] = period;
@@ -175,6 +179,19 @@ static int run_lockstep(armctld *d, volatile sig_atomic_t *stop)
         }
     }
     return 0;
+}
+
+int armctld_loop_write_jitter(const armctld *d, const char *path)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return ARMCTL_EIO;
+    fprintf(f, "# armctld wake-up jitter, us (1 us bins; the last bin counts >= %d), overruns %lld, ticks %lld\n",
+            ARMCTLD_JITTER_BINS - 1, (long long)d->overruns, (long long)d->ticks);
+    for (int b = 0; b < ARMCTLD_JITTER_BINS; b++)
+        if (d->stats.jitter_hist[b])
+            fprintf(f, "%d %lld\n", b, (long long)d->stats.jitter_hist[b]);
+    return fclose(f) ? ARMCTL_EIO : ARMCTL_OK;
 }
 
 int armctld_loop_run(armctld *d, volatile sig_atomic_t *stop)

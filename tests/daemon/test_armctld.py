@@ -71,7 +71,7 @@ def test_help_documents_every_option_and_default_gains():
                 "--ko", "--kv", "--ki", "--vmax", "--null-damping-kv", "--null-rest-kp", "--null-rest-kv",
                 "--rest-q", "--rest-mask", "--joint-kp", "--joint-kv", "--ctrlr-dof", "--tau-max",
                 "--tau-rate-max", "--stale-ms", "--recovery-ticks", "--ramp-ticks", "--limit-margin",
-                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--quiet"):
+                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--jitter-histogram", "--quiet"):
         assert opt in p.stdout, opt
     assert "kp 100, ko 100, kv 20" in p.stdout
     assert "(default 10; 0 = off)" in p.stdout          # Damping kv

@@ -87,3 +87,18 @@ bench-codegen:
 	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") target_seconds=60"
 
 BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
+
+# ---- armctld (issue 13; bench_daemon.c, inside tests/netns-run) -------------
+#   daemon_state_to_command_udpm (vs lcm_udpm_state_command_rtt of the same run),
+#   lockstep_rtf_ur5 (armsim + armctld), daemon_jitter_1khz (10 s realtime)
+BENCH_DAEMON_BIN := $(BIN)/bench_daemon
+$(BENCH_DAEMON_BIN): tools/bench/bench_daemon.c $(BENCH_HDRS) $(wildcard core/daemon/*.h) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(ARMCTL_MSG_CFLAGS) $(LDFLAGS) -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a $(LCM_LIBS) -lm
+ALL_TARGETS += $(BENCH_DAEMON_BIN)
+.PHONY: bench-daemon
+bench-daemon: $(BENCH_DAEMON_BIN) $$(ARMCTLD_BIN) $$(ARMSIM_BIN) $$(ARM_LIBS_SO)
+	@tests/netns-run $(BENCH_DAEMON_BIN) rtt $(ARMCTLD_BIN) 2000
+	@tests/netns-run $(BENCH_DAEMON_BIN) rtf $(ARMCTLD_BIN) $(ARMSIM_BIN) 3
+	@tests/netns-run $(BENCH_DAEMON_BIN) jitter $(ARMCTLD_BIN) $(ARMSIM_BIN) 10
+BENCH_RUNS += bench-daemon
