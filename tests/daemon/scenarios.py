@@ -518,9 +518,9 @@ def userarm():
         ok = bus.pump(60, lambda: bus.infos)
         info = bus.infos[-1] if bus.infos else None
         ref = H.arms.load("ur5")
-        check("info_user_model", ok and info.arm_name == "ur5mod" and info.model_path == str(model) and
+        check("info_user_model", ok and info.arm_name == "ur5mod" and
               info.model_path == model.name and info.model_hash == arm.source_hash != ref.source_hash,
-              info and (info.arm_name, info.model_path))
+              info and (info.arm_name, info.model_path, info.model_hash, arm.source_hash, ref.source_hash))
         t = wait_running_target(bus, arm, P)
         ok = t is not None and bus.wait_status(lambda s: s.error_pos < 1e-3, 30)
         x, _ = H.ee_pose(arm, bus.state.q)
