@@ -27,7 +27,7 @@ import zlib
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent / "python"))
+sys.path.insert(0, str(HERE.parent / "support"))   # mj22 (tests/conftest.py does it for pytest)
 import conformance  # noqa: E402  (its Wire: the test's side of the wire)
 import mj22  # noqa: E402
 

@@ -16,14 +16,19 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 ARMSIM = BUILD / "bin" / "armsim"
 
-# name -> (command line with {prefix} and {clock}, conformance options)
+# name -> (command line with {prefix}, {clock} and {watchdog_ms}, conformance options)
 DRIVERS = {
     "armsim-ur5": ([str(ARMSIM), "--arm", "ur5", "--prefix", "{prefix}", "--clock", "{clock}",
-                    "--quiet"], ["--tau-echo"]),
+                    "--watchdog-ms", "{watchdog_ms}", "--quiet"], ["--tau-echo"]),
     # an arm with joints off its chain (the hand, held by armsim's PD)
     "armsim-jaco2": ([str(ARMSIM), "--arm", "jaco2", "--prefix", "{prefix}", "--clock", "{clock}",
-                      "--quiet"], ["--tau-echo"]),
+                      "--watchdog-ms", "{watchdog_ms}", "--quiet"], ["--tau-echo"]),
 }
+# The script reads the watchdog time from DRIVER. Realtime runs with 150 ms
+# rather than the default 50: the test streams COMMANDs from Python every
+# 5 ms, and on this shared 2-CPU machine a niced Python can stall for ~50 ms
+# (a trip while commanding was seen once). Lockstep keeps the default.
+WATCHDOG_MS = {"realtime": 150, "lockstep": 50}
 
 # every check the script makes, per clock (a check that silently stopped
 # running would otherwise pass)
@@ -47,7 +52,7 @@ EXPECTED = {
 
 def run_conformance(driver, clock, prefix="CONF"):
     template, opts = DRIVERS[driver]
-    cmd = [a.format(prefix=prefix, clock=clock) for a in template]
+    cmd = [a.format(prefix=prefix, clock=clock, watchdog_ms=WATCHDOG_MS[clock]) for a in template]
     env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
     env.pop("LCM_DEFAULT_URL", None)  # netns-run sets the namespace's URL
     proc = subprocess.run(

@@ -13,8 +13,8 @@ import sys
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 ARMSIM = BUILD / "bin" / "armsim"
-FAKE = BUILD / "tests" / "drivers" / "fake_ctrl"
-MJREF = BUILD / "tests" / "drivers" / "mj_ref"
+FAKE = BUILD / "bin" / "fake_ctrl"
+MJREF = BUILD / "bin" / "mj_ref"
 NSTEPS = 600
 
 
