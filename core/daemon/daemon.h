@@ -211,6 +211,7 @@ typedef struct armctld {
 
     /* tracking (every tick) */
     double error_pos, error_orient, error_joint, x[3], ee_speed;
+    double xt[6];              /* the set point of the last compute (path row or target) */
     double J[6 * ARMCTL_NMAX], T[16];
 
     /* outputs */
@@ -246,9 +247,13 @@ int armctld_ctrl_set_path(armctld *d, const armlcm_path_request_t *p, int64_t no
 /* Switch controller: the new one holds the current pose; integrators reset. */
 int armctld_ctrl_switch(armctld *d, int controller);
 /* Compute d->u for the newest state at control time now_us (RUNNING: the
- * controller; IDLE: gravity compensation plus damping), and the tracking
- * figures. Returns the controller's status. */
+ * controller; IDLE: gravity compensation plus damping). Returns the
+ * controller's status. */
 int armctld_ctrl_compute(armctld *d, int64_t now_us);
+/* The tracking figures (error_pos/orient/joint, x, ee_speed) of the newest
+ * state against the set point of the last compute; run after the COMMAND is
+ * out, since only STATUS needs them. */
+void armctld_ctrl_track(armctld *d);
 /* Free the workspaces and path tables. */
 void armctld_ctrl_free(armctld *d);
 

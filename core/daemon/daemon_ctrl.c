@@ -234,6 +234,16 @@ static int orient_quat(int repr, const double quat[4], const double euler[3], in
     return armctl_rot_euler_to_quat(euler, axes, out);
 }
 
+/* A new set point: the tracking figures are against it from now on, so a
+ * STATUS sent before the next tick (the mode change) does not report the
+ * old one's. */
+static void retrack(armctld *d, const double xt[6])
+{
+    memcpy(d->xt, xt, sizeof d->xt);
+    if (d->have_state)
+        armctld_ctrl_track(d);
+}
+
 int armctld_ctrl_set_target(armctld *d, const armlcm_target_t *t, int *reason)
 {
     armctld_target nt;
@@ -268,6 +278,7 @@ int armctld_ctrl_set_target(armctld *d, const armlcm_target_t *t, int *reason)
     d->target = nt;
     d->path_active = -1;
     d->path_step = d->path_steps = 0;
+    retrack(d, nt.x);
     *reason = ARMCTL_MSG_OK;
     return ARMCTL_OK;
 }
@@ -334,6 +345,17 @@ int armctld_ctrl_set_path(armctld *d, const armlcm_path_request_t *r, int64_t no
     d->path_t0_us = now_us;
     d->path_steps = armctl_path_n_timesteps(&s->p);
     d->path_step = 0;
+    {
+        double row[12], xt[6] = {0, 0, 0, 0, 0, 0};
+        armctl_path_sample(&s->p, 0, row);
+        memcpy(xt, row, sizeof(double) * 3);
+        if (nt.has_orient) {
+            double qq[4];
+            armctl_path_sample_quat(&s->p, 0, qq);
+            armctl_rot_quat_to_euler(qq, axes_rxyz(), xt + 3);
+        }
+        retrack(d, xt);
+    }
     *reason = ARMCTL_MSG_OK;
     return ARMCTL_OK;
 }
@@ -361,12 +383,14 @@ int armctld_ctrl_switch(armctld *d, int controller)
         armctl_rot_quat_to_euler(nt.quat, axes_rxyz(), nt.x + 3);
     }
     d->target = nt;
+    retrack(d, nt.x);
     return ARMCTL_OK;
 }
 
 /* Tracking figures of the newest state against the set point in use. */
-static void track(armctld *d, const double xt[6])
+void armctld_ctrl_track(armctld *d)
 {
+    const double *xt = d->xt;
     const double *q = d->state.q, *dq = d->state.dq;
     const armctld_target *t = &d->target;
     int frame = t->kind == ARMLCM_TARGET_T_KIND_TASK ? t->frame : d->m->ee_frame;
@@ -431,7 +455,7 @@ int armctld_ctrl_compute(armctld *d, int64_t now_us)
             memset(t->xd, 0, sizeof t->xd);
         }
     }
-    track(d, xt);
+    memcpy(d->xt, xt, sizeof d->xt);   /* the set point of this tick, for armctld_ctrl_track */
     if (d->mode == ARMLCM_STATUS_T_MODE_RUNNING && t->kind == ARMLCM_TARGET_T_KIND_TASK &&
         d->controller == ARMCTLD_OSC) {
         rc = armctl_osc_generate(&d->osc, q, dq, xt, xd, t->frame, t->offset, d->u);

@@ -58,7 +58,7 @@ void armctld_loop_tick(armctld *d, int64_t now_us, int64_t wall_us, int64_t jitt
 {
     double tau[ARMCTL_NMAX];
     int fresh = d->state_new, cmd = ARMLCM_COMMAND_T_MODE_HOLD;
-    int64_t prev_utime = d->cmd_state_utime;
+    int64_t prev_utime = d->cmd_state_utime, out_us = 0;
     d->state_new = 0;
     if (fresh) {
         if (!armctld_safety_state_ok(d, &d->state))
@@ -81,11 +81,14 @@ void armctld_loop_tick(armctld *d, int64_t now_us, int64_t wall_us, int64_t jitt
                 cmd = ARMLCM_COMMAND_T_MODE_TORQUE;
         }
         /* realtime answers each new state, and repeats HOLD every tick */
-        if (d->cfg.lockstep || fresh || cmd == ARMLCM_COMMAND_T_MODE_HOLD)
+        if (d->cfg.lockstep || fresh || cmd == ARMLCM_COMMAND_T_MODE_HOLD) {
             armctld_io_publish_command(d, cmd, tau, now_us);
+            out_us = armctld_wall_us();
+        }
+        armctld_ctrl_track(d);
     }
     {
-        int64_t end = armctld_wall_us();
+        int64_t end = out_us ? out_us : armctld_wall_us();   /* state in -> command out */
         double period = d->cfg.lockstep
             ? (prev_utime >= 0 && d->have_state ? (double)(d->state.utime - prev_utime) : (double)d->period_us)
             : (d->last_wake_us ? (double)(wall_us - d->last_wake_us) : (double)d->period_us);

@@ -84,9 +84,9 @@ def reach(arm_name):
         x0, quat0 = H.ee_pose(arm, q0)
         xg, qg = goal_for(arm_name, x0, quat0)
         t0 = bus.state.utime
-        bus.send("TARGET", H.task_target(xg, qg, dof=(1, 1, 1, 1, 1, 1)))
-        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.error_pos < 1e-3 and
-                             s.error_orient < 0.01 and s.state_utime > t0, 60)
+        tgt = bus.send("TARGET", H.task_target(xg, qg, dof=(1, 1, 1, 1, 1, 1)))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.target_seq == tgt.seq and
+                             s.error_pos < 1e-3 and s.error_orient < 0.01 and s.state_utime > t0, 60)
         st = bus.status()
         t_reach = (st.state_utime - t0) * 1e-6
         FIG["reach_sim_s"] = round(t_reach, 3)
@@ -175,7 +175,9 @@ def wait_running_target(bus, arm, P, dof=(1, 1, 1, 0, 0, 0), step=(0.1, -0.2, -0
     x0, q0 = H.ee_pose(arm, bus.state.q)
     t = H.task_target(np.asarray(x0) + np.array(step), None, dof=dof)
     bus.send("TARGET", t)
-    bus.wait_status(lambda s: s.mode == S.MODE_RUNNING, 5)
+    if not bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.target_seq == t.seq, 10):
+        check("target_accepted", False, bus.status())
+        return None
     return t
 
 
@@ -451,7 +453,9 @@ def stale():
         FIG["rt_jitter_max_us"] = round(s1.jitter_max_us, 2)
         FIG["rt_period_mean_us"] = round(s1.period_mean_us, 2)
         dt = time.monotonic() - w0
-        check("rt_tick_rate", abs((s1.ticks - s0.ticks) / dt - rate) < 0.1 * rate, (s1.ticks - s0.ticks) / dt)
+        # deadlines missed by an overrun are skipped, not run late: fewer ticks on a loaded machine
+        check("rt_tick_rate", 0.6 * rate < (s1.ticks - s0.ticks) / dt < 1.05 * rate,
+              ((s1.ticks - s0.ticks) / dt, s1.overruns - s0.overruns))
         check("rt_stats_consistent", s1.period_us == 1e6 / rate and abs(s1.period_mean_us - s1.period_us) < 100
               and 0 < s1.compute_median_us <= s1.compute_max_us and s1.jitter_median_us <= s1.jitter_max_us
               and s1.stats_window_ticks == 1024 and 0 <= s1.overruns <= s1.ticks, s1)
@@ -522,9 +526,9 @@ def userarm():
               info.model_path == model.name and info.model_hash == arm.source_hash != ref.source_hash,
               info and (info.arm_name, info.model_path, info.model_hash, arm.source_hash, ref.source_hash))
         t = wait_running_target(bus, arm, P)
-        ok = t is not None and bus.wait_status(lambda s: s.error_pos < 1e-3, 30)
+        ok = t is not None and bus.wait_status(lambda s: s.error_pos < 1e-3 and s.target_seq == t.seq, 30)
         x, _ = H.ee_pose(arm, bus.state.q)
-        check("user_arm_reaches", ok and np.linalg.norm(x - np.array(t.position)) < 1e-3, bus.status().error_pos)
+        check("user_arm_reaches", ok and np.linalg.norm(x - np.array(t.position)) < 1e-3, bus.status())
         # the daemon really runs the perturbed model: gravity torque differs from ur5's
         g_user, g_ref = arm.g(bus.state.q[:6]), ref.g(bus.state.q[:6])
         check("model_differs", np.max(np.abs(g_user - g_ref)) > 0.1, np.max(np.abs(g_user - g_ref)))

@@ -106,20 +106,22 @@ BENCH_RUNS += bench-daemon
 # ---- bench-osc: one OSC step, C vs armctl.controllers vs the numpy baseline --
 # bench_osc_NAME links tools/bench/bench_osc.c with libNAME.a; bench_osc.py
 # times the Python API and the fixed numpy baseline and prints the three lines.
-BENCH_OSC_ARMS := $(filter ur5 jaco2,$(ARM_NAMES))
-BENCH_OSC_BINS := $(foreach a,$(BENCH_OSC_ARMS),$(BENCH_DIR)/bench_osc_$(a))
+# (merged into the restructured build: = and a pattern rule as bench-arms, since
+# ARM_NAMES is codegen's and fragments are read in any order; the program in
+# $(BIN), linked where bench_osc.py looks for it, $(BENCH_DIR))
+BENCH_OSC_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
+BENCH_OSC_BINS  = $(foreach a,$(BENCH_OSC_ARMS),$(BIN)/bench_osc_$(a) $(BENCH_DIR)/bench_osc_$(a))
 
-define BENCH_OSC_RULES
-$(BENCH_DIR)/bench_osc_$(1): tools/bench/bench_osc.c tools/bench/bench_timing.h $(ARMS_DIR)/$(1)/lib$(1).a $(BUILD)/libarmctl.a
-	@mkdir -p $$(@D)
-	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$(1)_model -o $$@ $$< $(ARMS_DIR)/$(1)/lib$(1).a $(BUILD)/libarmctl.a -lm
-endef
-$(foreach a,$(BENCH_OSC_ARMS),$(eval $(call BENCH_OSC_RULES,$(a))))
+$(BIN)/bench_osc_%: tools/bench/bench_osc.c tools/bench/bench_timing.h $$(ARMS_DIR)/$$*/lib$$*.a $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$*_model $(LDFLAGS) -o $@ $< $(ARMS_DIR)/$*/lib$*.a $(BUILD)/libarmctl.a -lm
+$(BENCH_DIR)/bench_osc_%: $(BIN)/bench_osc_%
+	@mkdir -p $(@D) && ln -sf $(abspath $<) $@
 
 ALL_TARGETS += $(BENCH_OSC_BINS)
 
 .PHONY: bench-osc
-bench-osc: $(BENCH_OSC_BINS) $(BUILD)/libarmctl.so $(ARM_LIBS_SO)
+bench-osc: $$(BENCH_OSC_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
 	@$(PY) tools/bench/bench_osc.py $(BENCH_OSC_ARMS)
 
 BENCH_RUNS += bench-osc
