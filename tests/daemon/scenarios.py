@@ -362,7 +362,7 @@ def control():
     P = "CTL"
     rate_max = 2000.0
     try:
-        start_pair(procs, "ur5", P, "lockstep", d_extra=["--tau-rate-max", str(rate_max)])
+        sim, d = start_pair(procs, "ur5", P, "lockstep", d_extra=["--tau-rate-max", str(rate_max)])
         bus = H.Bus(P)
         t = wait_running_target(bus, arm, P)
         check("running", t is not None and bus.status().mode == S.MODE_RUNNING, bus.status())
@@ -421,6 +421,22 @@ def control():
         check("all_torques_saturated_finite", all(
             all(math.isfinite(x) for x in m.tau) and np.all(np.abs(m.tau[:6]) <= tau_max + 1e-9)
             for _, m in bus.commands), "")
+        # lockstep watchdog: no state at all (simulator killed) -> HOLD on wall time
+        c = bus.send("CONTROL", H.control(msgs.control_t.OP_SWITCH_CONTROLLER, msgs.control_t.CONTROLLER_OSC))
+        bus.wait_status(lambda s: s.control_seq == c.seq, 5)
+        procs.stop(sim, signal.SIGKILL)
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_HOLD, 5)
+        st = bus.status()
+        FIG["lockstep_stale_age_us"] = st.transition_state_age_us
+        check("lockstep_stale_hold", ok and st.fault == S.FAULT_STATE_STALE and
+              500000 <= st.transition_state_age_us <= 500000 + 3 * 1000 + 20000, st.transition_state_age_us)
+        # SIGTERM: a final HOLD command and STATUS, exit 0
+        n0, s0 = len(bus.commands), len(bus.statuses)
+        rc = procs.stop(d)
+        bus.pump(0.5)
+        last = bus.commands[-1][1] if len(bus.commands) > n0 else None
+        check("sigterm_final_hold", rc == 0 and last is not None and last.mode == msgs.command_t.MODE_HOLD and
+              bus.status().mode == S.MODE_HOLD and len(bus.statuses) > s0, (rc, last and last.mode))
     finally:
         procs.close()
 
@@ -440,14 +456,14 @@ def stale():
         # realtime statistics over a few seconds (overruns and lost states reported, not asserted zero)
         n0, s0 = len(bus.commands), bus.status()
         w0 = time.monotonic()
-        bus.pump(3.0)
+        bus.pump(10.0)
         s1 = bus.status()
         cmds = [m for _, m in bus.commands[n0:]]
         seqs = [m.state_seq for m in cmds]
         gaps = sum(max(0, b - a - 1) for a, b in zip(seqs, seqs[1:]))
         FIG["rt_ticks"] = s1.ticks - s0.ticks
         FIG["rt_overruns"] = s1.overruns
-        FIG["rt_lost_states"] = gaps
+        FIG["rt_states_unanswered"] = gaps   # two free-running 1 kHz loops beat
         FIG["rt_compute_median_us"] = round(s1.compute_median_us, 2)
         FIG["rt_jitter_median_us"] = round(s1.jitter_median_us, 2)
         FIG["rt_jitter_max_us"] = round(s1.jitter_max_us, 2)

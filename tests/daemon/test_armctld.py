@@ -27,7 +27,8 @@ EXPECTED = {
     ("control",): {"running", "stop_stopped", "stop_hold_commands", "resume_running", "resume_reaches",
                    "switch_joint", "joint_target_reached", "task_target_invalid_for_joint", "joint_fk",
                    "switch_osc_holds", "switch_torque_step_limited", "torque_changes", "switch_floating_idle",
-                   "floating_rejects_targets", "all_torques_limited", "all_torques_saturated_finite"},
+                   "floating_rejects_targets", "all_torques_limited", "all_torques_saturated_finite",
+                   "lockstep_stale_hold", "sigterm_final_hold"},
     ("stale",): {"running", "rt_tick_rate", "rt_stats_consistent", "rt_commands_answer_states", "stale_hold",
                  "stale_age_window", "hold_commands", "restart_running", "fault_latched",
                  "new_session_accepted", "reaches_after_restart", "clear_fault", "driver_watchdog_trip",
@@ -157,3 +158,15 @@ def test_command_line_overrides_config(tmp_path):
     assert "at 100 Hz" in p.stderr
     p = armctld("--config", str(f), "--lcm-url", "memq://", "--duration", "0.05")
     assert p.returncode == 2 and "nosuch" in p.stderr
+
+
+def test_jitter_histogram(tmp_path):
+    h = tmp_path / "jitter.txt"
+    p = armctld("--arm", "ur5", "--lcm-url", "memq://", "--duration", "0.2", "--jitter-histogram", str(h))
+    assert p.returncode == 0, p.stderr
+    lines = h.read_text().splitlines()
+    assert lines[0].startswith("# armctld wake-up jitter") and "ticks" in lines[0]
+    ticks = int(lines[0].rsplit("ticks ", 1)[1])
+    counts = [tuple(map(int, l.split())) for l in lines[1:]]
+    assert sum(c for _, c in counts) == ticks > 100
+    assert all(0 <= b < 20000 for b, _ in counts)
