@@ -37,13 +37,10 @@ static int ends_with(const char *s, const char *tail)
     return a >= b && !strcmp(s + a - b, tail);
 }
 
-static int fail(char *err, size_t errlen, int rc, const char *fmt, const char *a, const char *b)
-{
-    snprintf(err, errlen, fmt, a, b);
-    return rc;
-}
-
+/* Write the message into err and return: EINVAL for a bad descriptor, EIO for
+ * an arm that cannot be found, generated or loaded. */
 #define EFAIL(...) do { snprintf(err, errlen, __VA_ARGS__); return ARMCTL_EINVAL; } while (0)
+#define IOFAIL(...) do { snprintf(err, errlen, __VA_ARGS__); return ARMCTL_EIO; } while (0)
 
 int armctld_arm_check(const armctl_model *m, char *err, size_t errlen)
 {
@@ -85,7 +82,7 @@ static int open_so(armctld_arm *a, const char *so, const char *name, char *err, 
 {
     char sym[160];
     if (strlen(so) >= sizeof a->so_path || strlen(name) >= sizeof a->name)
-        return fail(err, errlen, ARMCTL_EIO, "arm path or name too long: %s%s", so, "");
+        IOFAIL("arm path or name too long: %s", so);
     strcpy(a->so_path, so);
     strcpy(a->name, name);
     a->dl = dlopen(so, RTLD_NOW | RTLD_LOCAL);
@@ -115,7 +112,7 @@ static int codegen_model(armctld_arm *a, const char *file, char *err, size_t err
     char *tab;
     int st;
     if (!realpath(file, abs))
-        return fail(err, errlen, ARMCTL_EIO, "cannot resolve model file %s%s", file, "");
+        IOFAIL("cannot resolve model file %s", file);
     /* paths reach Python through the environment, never through the shell */
     setenv("ARMCTLD_MODEL_FILE", abs, 1);
     snprintf(cmd, sizeof cmd,
@@ -125,7 +122,7 @@ static int codegen_model(armctld_arm *a, const char *file, char *err, size_t err
     fflush(NULL);
     p = popen(cmd, "r");
     if (!p)
-        return fail(err, errlen, ARMCTL_EIO, "cannot run %s for %s", py, file);
+        IOFAIL("cannot run %s for %s", py, file);
     line[0] = '\0';
     if (!fgets(line, sizeof line, p))
         line[0] = '\0';
@@ -147,29 +144,28 @@ int armctld_arm_load(armctld_arm *a, const char *spec, char *err, size_t errlen)
     if (ends_with(spec, ".so")) {
         /* libNAME.so: NAME from the file name */
         const char *b = strrchr(spec, '/');
-        char name[128];
+        char name[128], abs[1024];
         size_t len;
         b = b ? b + 1 : spec;
         if (strncmp(b, "lib", 3))
-            return fail(err, errlen, ARMCTL_EIO, "--arm %s: an arm library is named libNAME.so%s", spec, "");
+            IOFAIL("--arm %s: an arm library is named libNAME.so", spec);
         len = strlen(b) - 6;
         if (len == 0 || len >= sizeof name)
-            return fail(err, errlen, ARMCTL_EIO, "--arm %s: bad library name%s", spec, "");
+            IOFAIL("--arm %s: bad library name", spec);
         memcpy(name, b + 3, len);
         name[len] = '\0';
-        if (access(spec, R_OK))
-            return fail(err, errlen, ARMCTL_EIO, "--arm %s: no such file%s", spec, "");
-        return open_so(a, strchr(spec, '/') ? spec : (snprintf(a->so_path, sizeof a->so_path, "./%s", spec), a->so_path),
-                       name, err, errlen);
+        /* an absolute path: dlopen would search the library path for a bare name */
+        if (!realpath(spec, abs))
+            IOFAIL("--arm %s: no such file", spec);
+        return open_so(a, abs, name, err, errlen);
     }
     if (strchr(spec, '/') || access(spec, F_OK) == 0) {
         if (access(spec, R_OK))
-            return fail(err, errlen, ARMCTL_EIO, "--arm %s: cannot read the model file%s", spec, "");
+            IOFAIL("--arm %s: cannot read the model file", spec);
         return codegen_model(a, spec, err, errlen);
     }
     if (strspn(spec, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != strlen(spec))
-        return fail(err, errlen, ARMCTL_EIO, "--arm %s: not an arm name, a model file or a libNAME.so%s",
-                    spec, "");
+        IOFAIL("--arm %s: not an arm name, a model file or a libNAME.so", spec);
     {
         char so[1024];
         const char *b = getenv("ARMCTL_BUILD");

@@ -23,7 +23,7 @@ ARMCTLD_DEFS  = -DARMCTLD_BUILD_DIR='"$(abspath $(BUILD))"' -DARMCTLD_REPO='"$(C
 # The generated armlcm_*.h come from lcmtypes/module.mk's stamp.
 $(BUILD)/core/daemon/%.o: core/daemon/%.c $(wildcard core/daemon/*.h) $(wildcard core/include/armctl/*.h) $$(LCMGEN_C_STAMP)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(ARMCTL_MSG_CFLAGS) $(ARMCTLD_DEFS) -c $< -o $@
+	$(CC) $(CFLAGS) $(ARMCTL_MSG_CFLAGS) $(if $(filter %/daemon_arm.o,$@),$(ARMCTLD_DEFS)) -c $< -o $@
 
 $(ARMCTLD_BIN): $(BUILD)/core/daemon/armctld.o $(ARMCTLD_OBJS) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) $(BUILD)/libarmctl.a
 	@mkdir -p $(@D)
