@@ -645,6 +645,123 @@ def alloc():
             os.unlink(out)
 
 
+
+class FakePlant:
+    """The test as the driver: publishes STATEs and collects the COMMANDs
+    answering them (raw bytes too), so the daemon's lockstep rules and its
+    fault handling can be driven state by state."""
+
+    def __init__(self, bus, n):
+        self.bus, self.n = bus, n
+        self.raw = []
+        bus.lc.subscribe(bus.p + "_COMMAND", lambda ch, data: self.raw.append(bytes(data)))
+
+    def state(self, seq, utime, q, dq=None):
+        s = msgs.state_t()
+        s.seq, s.utime, s.n = seq, utime, self.n
+        s.q = list(q) + [0.0] * (16 - self.n)
+        s.dq = (list(dq) if dq is not None else [0.0] * self.n) + [0.0] * (16 - self.n)
+        s.tau = [0.0] * 16
+        return s
+
+    def ask(self, s, timeout=2.0):
+        """Publish s, return (command_t, raw bytes) answering it, or (None, None)."""
+        k = len(self.raw)
+        self.bus.raw("STATE", s.encode())
+        for _ in range(2):
+            self.bus.pump(timeout, lambda: any(msgs.decode(msgs.command_t, r).state_seq == s.seq
+                                               for r in self.raw[k:]))
+            for r in self.raw[k:]:
+                c = msgs.decode(msgs.command_t, r)
+                if c.state_seq == s.seq and c.state_utime == s.utime:
+                    return c, r
+        return None, None
+
+
+def faults():
+    """Lockstep rules and the faults that need clear_fault, with the test as the plant (jaco2:
+    joints 1 and 2 are limited)."""
+    arm = H.arms.load("jaco2")
+    procs = H.Procs()
+    P = "FLT"
+    recovery, ramp = 20, 10
+    try:
+        d = H.armctld(procs, "jaco2", P, "lockstep", ["--recovery-ticks", str(recovery), "--ramp-ticks", str(ramp),
+                                                   "--stale-ms", "300"])
+        bus = H.Bus(P, keep_commands=False)
+        plant = FakePlant(bus, arm.ndof)
+        bus.pump(10, lambda: bus.status() is not None)
+        q = np.array(arm.q_rest)
+        seq, ut = 0, 0
+        c, r = plant.ask(plant.state(seq, ut, q))
+        check("one_command_per_state", c is not None and c.mode == msgs.command_t.MODE_TORQUE, c)
+        # a duplicate (same seq and utime) is answered with the very same bytes
+        k = len(plant.raw)
+        c2, r2 = plant.ask(plant.state(seq, ut, q))
+        check("duplicate_same_bytes", r2 == r and len(plant.raw) == k + 1, (c2 and c2.seq, c and c.seq))
+        for i in range(30):
+            seq += 1; ut += 1000
+            c, r = plant.ask(plant.state(seq, ut, q))
+        g = arm.g(q)
+        check("idle_gravity_compensation", c is not None and np.max(np.abs(np.array(c.tau[:6]) - g)) < 1e-6,
+              (c and c.tau[:6], g))
+        # q past a joint limit by less than the margin: no fault; by more: HOLD, latched
+        lo = arm.q_min[1]
+        seq += 1; ut += 1000
+        qa = q.copy(); qa[1] = lo - 0.03
+        c, _ = plant.ask(plant.state(seq, ut, qa))
+        check("within_margin_no_fault", c is not None and c.mode == msgs.command_t.MODE_TORQUE and
+              bus.status().fault == S.FAULT_NONE, c and c.mode)
+        seq += 1; ut += 1000
+        qa[1] = lo - 0.08
+        c, _ = plant.ask(plant.state(seq, ut, qa))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_HOLD, 3)
+        check("out_of_limits_hold", ok and c is not None and c.mode == msgs.command_t.MODE_HOLD and
+              bus.status().fault == S.FAULT_STATE_OUT_OF_LIMITS, (c and c.mode, bus.status().fault))
+        for i in range(3 * recovery):
+            seq += 1; ut += 1000
+            c, _ = plant.ask(plant.state(seq, ut, q))
+        check("needs_clear_fault", c is not None and c.mode == msgs.command_t.MODE_HOLD and
+              bus.status().mode == S.MODE_HOLD, c and c.mode)
+        cl = bus.send("CONTROL", H.control(msgs.control_t.OP_CLEAR_FAULT))
+        bus.wait_status(lambda s: s.control_seq == cl.seq, 3)
+        modes, taus = [], []
+        for i in range(recovery + ramp + 5):
+            seq += 1; ut += 1000
+            c, _ = plant.ask(plant.state(seq, ut, q))
+            modes.append(c.mode if c else None)
+            taus.append(np.array(c.tau[:6]) if c else None)
+        first = modes.index(msgs.command_t.MODE_TORQUE) if msgs.command_t.MODE_TORQUE in modes else -1
+        check("recovers_after_n_fresh_ticks", first == recovery - 1, (first, modes[:recovery + 2]))
+        # ramp: the k-th torque after HOLD is k/ramp of the full gravity torque
+        ramp_ok = first >= 0 and all(np.max(np.abs(taus[first + k] - g * (k + 1) / ramp)) < 1e-6
+                                     for k in range(ramp)) and np.max(np.abs(taus[first + ramp] - g)) < 1e-6
+        check("torque_ramped_in", ramp_ok, [float(np.max(np.abs(t))) if t is not None else None
+                                            for t in taus[max(first, 0):first + ramp + 1]])
+        st = bus.status()
+        check("fault_cleared", st.fault == S.FAULT_NONE and st.mode == S.MODE_IDLE, (st.fault, st.mode))
+        # sessions: seq back within the stale timeout -> order; after it -> a new session
+        rej = st.rejected_order
+        c, _ = plant.ask(plant.state(0, 0, q), timeout=0.3)
+        bus.pump(0.2)
+        check("restart_too_soon_order", c is None and bus.status().rejected_order == rej + 1,
+              bus.status().rejected_order - rej)
+        bus.pump(0.6)   # > --stale-ms without an accepted state: HOLD (stale), then a new session
+        check("stale_without_states", bus.status().mode == S.MODE_HOLD and bus.status().fault == S.FAULT_STATE_STALE,
+              bus.status().mode)
+        seq, ut = 0, 0
+        c, _ = plant.ask(plant.state(seq, ut, q))
+        ok = bus.wait_status(lambda s: 0 <= s.state_seq < 5, 2)
+        check("new_session_accepted", c is not None and c.state_seq == 0 and ok, bus.status().state_seq)
+        for i in range(recovery + 2):
+            seq += 1; ut += 1000
+            c, _ = plant.ask(plant.state(seq, ut, q))
+        check("stale_recovers_by_itself", c is not None and c.mode == msgs.command_t.MODE_TORQUE and
+              bus.status().fault == S.FAULT_STATE_STALE, (c and c.mode, bus.status().fault))
+    finally:
+        procs.close()
+
+
 def main():
     H.require_netns()
     name = sys.argv[1]
