@@ -24,7 +24,7 @@ silently stopped running fails too. Scenarios:
   userarm          a perturbed copy of ur5.xml (neither was built with it)
                    end to end through codegen's cache
   twoarms          ur5 and jaco2 under two prefixes, two daemons at once
-  alloc            lockstep run with the tick-thread malloc counter preloaded
+  alloc CLOCK      a run with the tick-thread malloc counter preloaded
 """
 import json
 import math
@@ -121,6 +121,22 @@ def reach(arm_name):
         check("path_deviation_reported", len(devs) > 3 and max(devs) < 0.02, devs[:10])
         x, _ = H.ee_pose(arm, bus.state.q)
         check("path_end_fk", np.linalg.norm(x - x0) < 1e-3, np.linalg.norm(x - x0))
+        # a PATH with orientation (SLERP), from where the arm is, back to the start orientation
+        x1 = np.asarray(x0) + np.array([0.0, 0.05, 0.0])
+        p = path_request(x0, x1, max_velocity=0.2)
+        p.start_from_current = True
+        p.ctrlr_dof = [True] * 6
+        p.orient_repr = p.ORIENT_QUAT
+        p.target_quat = list(quat0)
+        p.max_angular_velocity = 1.0
+        bus.send("PATH", p)
+        ok = bus.wait_status(lambda s: s.path_seq == p.seq and s.path_steps > 0 and
+                             s.path_step >= s.path_steps - 1 and s.error_pos < 1e-3 and s.error_orient < 0.01, 60)
+        bus.pump(0.3)
+        x, quat = H.ee_pose(arm, bus.state.q)
+        FIG["orient_path_steps"] = bus.status().path_steps
+        check("orient_path_followed", ok and np.linalg.norm(x - x1) < 1e-3 and H.quat_angle(quat, quat0) < 0.01,
+              (bus.status().error_pos, bus.status().error_orient, H.quat_angle(quat, quat0)))
         check("no_rejections", sum(getattr(s, "rejected_" + r) for r in REASONS) == 0, "")
         rc = procs.stop(d)
         check("sigterm_exit_0", rc == 0, rc)
@@ -584,15 +600,15 @@ def twoarms():
         procs.close()
 
 
-def alloc():
-    """The tick thread allocates nothing after start-up (LD_PRELOAD counter)."""
+def alloc(clock):
+    """The tick thread allocates nothing after start-up (LD_PRELOAD counter), in either clock."""
     arm = H.arms.load("ur5")
     procs = H.Procs()
     P = "ALC"
     out = tempfile.mktemp(prefix="tick-alloc-")
     so = str(H.BUILD / "tests" / "daemon" / "libtick_alloc.so")
     try:
-        d = H.armctld(procs, "ur5", P, "lockstep", env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
+        d = H.armctld(procs, "ur5", P, clock, env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
                                                           "TICK_ALLOC_SKIP": "50"})
         bus = H.Bus(P, keep_commands=False)
         bus.pump(10, lambda: bus.status() is not None)
@@ -618,8 +634,8 @@ def alloc():
         # caches each channel name on first sight, an allocation of its own)
         every_channel([0.3, 0.0, 0.5], [(msgs.control_t.OP_RESET_INTEGRATOR, 0)])
         bus.pump(0.3)
-        H.armsim(procs, "ur5", P, "lockstep")
-        bus.wait_status(lambda s: s.ticks > 200, 20)
+        H.armsim(procs, "ur5", P, clock)
+        bus.wait_status(lambda s: s.state_seq > 200, 20)
         x0, _ = H.ee_pose(arm, bus.state.q)
         # the counted window: every kind of input, planning, a switch and back, stop/resume
         C = msgs.control_t
@@ -635,6 +651,7 @@ def alloc():
         fields = dict(kv.split("=") for kv in text.split())
         FIG.update({"alloc_" + k: int(v) for k, v in fields.items()})
         check("alloc_report", rc == 0 and fields and int(fields["window_commands"]) > 1000, (rc, text))
+        FIG["clock"] = clock
         check("alloc_window_zero", fields and int(fields["window_allocs"]) == 0, text)
         check("alloc_interposer_counts", fields and int(fields["main_allocs"]) > 0, text)
         check("alloc_run_did_work", st.ticks > 1000 and st.rejected_size >= 2 and st.error_pos < 1e-3,

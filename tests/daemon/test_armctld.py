@@ -17,7 +17,8 @@ EXAMPLES = sorted((REPO / "core" / "daemon" / "examples").glob("*.conf"))
 
 REACH = {"status_first", "idle_before_target", "info_published", "reached_status", "reached_within_3s",
          "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
-         "path_end_fk", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+         "path_end_fk", "orient_path_followed", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+ALLOC = {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"}
 REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 EXPECTED = {
     ("reach", "ur5"): REACH,
@@ -39,7 +40,8 @@ EXPECTED = {
                   "stale_without_states", "new_session_accepted", "stale_recovers_by_itself"},
     ("userarm",): {"info_user_model", "user_arm_reaches", "model_differs"},
     ("twoarms",): {"reached_ur5", "reached_jaco2", "own_prefix_ur5", "own_prefix_jaco2"},
-    ("alloc",): {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"},
+    ("alloc", "lockstep"): ALLOC,
+    ("alloc", "realtime"): ALLOC,
 }
 
 
