@@ -145,7 +145,7 @@ static int run_realtime(armctld *d, volatile sig_atomic_t *stop)
 static int run_lockstep(armctld *d, volatile sig_atomic_t *stop)
 {
     int fd = lcm_get_fileno(d->lc);
-    int64_t last_status_wall = 0;
+    int64_t last_status_wall = 0, last_info_wall = 0;
     int started = 0;
     while (!*stop) {
         fd_set rd;
@@ -175,10 +175,15 @@ static int run_lockstep(armctld *d, volatile sig_atomic_t *stop)
         wall = armctld_wall_us();
         now = d->have_state ? d->state.utime : 0;
         armctld_safety_watchdog(d, now, wall);
-        /* STATUS also on wall time, so a stalled simulator still shows a live daemon */
+        /* STATUS and INFO also on wall time, so a client that starts while the
+         * simulator is stalled (or not started) still sees a live daemon */
         if (d->status_now || wall - last_status_wall >= ARMCTLD_STATUS_PERIOD_US) {
             armctld_io_publish_status(d, now, wall);
             last_status_wall = wall;
+        }
+        if (d->info_dirty || wall - last_info_wall >= ARMCTLD_INFO_PERIOD_US) {
+            armctld_io_publish_info(d, now);
+            last_info_wall = wall;
         }
     }
     return 0;

@@ -291,7 +291,7 @@ def malformed():
         m.seq = p.seq                       # not newer than the last accepted
         inject("PATH", m.encode(), "order")
         # ---- GAINS (valid copy of the defaults first)
-        bus.pump(1.5, lambda: bus.infos)
+        bus.pump(2.5, lambda: bus.infos)
         g = bus.infos[-1].gains
         g.seq = 0
         bus.send("GAINS", g)
@@ -620,7 +620,7 @@ def alloc(clock):
             pr.pos_profile, pr.n_sample_points = pr.POS_SIN_CURVE, 1000
             pr.sin_axes = [True, False, False]
             bus.send("PATH", pr)
-            bus.pump(1, lambda: bus.infos)
+            bus.pump(2.5, lambda: bus.infos)
             g = bus.infos[-1].gains
             g.seq = 0
             bus.send("GAINS", g)
