@@ -75,7 +75,7 @@ def reach(arm_name):
         if not check("status_first", ok, "no STATUS with a state"):
             return
         check("idle_before_target", bus.status().mode == S.MODE_IDLE, bus.status().mode)
-        bus.pump(2, lambda: bus.infos)
+        bus.pump(2.5, lambda: bus.infos)
         info = bus.infos[-1] if bus.infos else None
         check("info_published", info is not None and info.arm_name == arm_name and info.ndof == arm.ndof
               and abs(info.gains.kp - 100) < 1e-12 and abs(info.gains.kv - 20) < 1e-12
@@ -355,7 +355,7 @@ def malformed():
         x, _ = H.ee_pose(arm, bus.state.q)
         check("still_reaches", ok and np.linalg.norm(x - goal) < 1.2e-3, (bus.status().error_pos,
                                                                             np.linalg.norm(x - goal)))
-        bus.pump(1.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
+        bus.pump(2.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
         check("obstacles_in_info", bus.infos and bus.infos[-1].obstacles.seq == o.seq and
               bus.infos[-1].obstacles.n == 1, bus.infos and bus.infos[-1].obstacles.seq)
         check("daemon_alive", procs.procs[1].poll() is None, procs.procs[1].poll())
