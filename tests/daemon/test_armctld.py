@@ -176,3 +176,17 @@ def test_jitter_histogram(tmp_path):
     counts = [tuple(map(int, l.split())) for l in lines[1:]]
     assert sum(c for _, c in counts) == ticks > 100
     assert all(0 <= b < 20000 for b, _ in counts)
+
+
+def test_sched_fifo_not_permitted_is_a_warning():
+    # RLIMIT_RTPRIO 0 makes SCHED_FIFO unavailable to an unprivileged process;
+    # as root, run as nobody (root would ignore the limit)
+    import resource
+    cmd = [str(ARMCTLD), "--arm", "ur5", "--lcm-url", "memq://", "--duration", "0.05", "--sched-fifo", "10"]
+    if os.geteuid() == 0:
+        cmd = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"] + cmd
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=20,
+                       preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0)))
+    assert p.returncode == 0, p.stderr
+    assert "warning: SCHED_FIFO 10 not permitted" in p.stderr, p.stderr
+    assert "exit after" in p.stderr
