@@ -704,7 +704,7 @@ def faults():
     recovery, ramp = 20, 10
     try:
         d = H.armctld(procs, "jaco2", P, "lockstep", ["--recovery-ticks", str(recovery), "--ramp-ticks", str(ramp),
-                                                   "--stale-ms", "300"])
+                                                   "--stale-ms", "1000"])
         bus = H.Bus(P, keep_commands=False)
         plant = FakePlant(bus, arm.ndof)
         bus.pump(10, lambda: bus.status() is not None)
@@ -759,11 +759,11 @@ def faults():
         check("fault_cleared", st.fault == S.FAULT_NONE and st.mode == S.MODE_IDLE, (st.fault, st.mode))
         # sessions: seq back within the stale timeout -> order; after it -> a new session
         rej = st.rejected_order
-        c, _ = plant.ask(plant.state(0, 0, q), timeout=0.3)
-        bus.pump(0.2)
+        c, _ = plant.ask(plant.state(0, 0, q), timeout=0.2)
+        bus.pump(0.1)
         check("restart_too_soon_order", c is None and bus.status().rejected_order == rej + 1,
               bus.status().rejected_order - rej)
-        bus.pump(0.6)   # > --stale-ms without an accepted state: HOLD (stale), then a new session
+        bus.pump(1.2)   # > --stale-ms without an accepted state: HOLD (stale), then a new session
         check("stale_without_states", bus.status().mode == S.MODE_HOLD and bus.status().fault == S.FAULT_STATE_STALE,
               bus.status().mode)
         seq, ut = 0, 0
