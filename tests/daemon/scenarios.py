@@ -630,8 +630,9 @@ def alloc(clock):
             bus.send("OBSTACLES", o)
             bus.raw("TARGET", b"junk")
             bus.raw("STATE", b"junk")
-        # before any state: the daemon handles one message per channel (liblcm
-        # caches each channel name on first sight, an allocation of its own)
+        # before any state, one message per channel too (liblcm caches each channel
+        # name on first sight; udpm does that on its receive thread, but the
+        # window should not depend on which thread sees a name first)
         every_channel([0.3, 0.0, 0.5], [(msgs.control_t.OP_RESET_INTEGRATOR, 0)])
         bus.pump(0.3)
         H.armsim(procs, "ur5", P, clock)

@@ -8,8 +8,7 @@
  * (forwarding to glibc's __libc_* entry points, which need no dlsym and so
  * no allocation of their own) and also wraps lcm_publish to see ticks: each
  * COMMAND published on the main thread ends one. Allocations between the
- * TICK_ALLOC_SKIP-th COMMAND (default 50: start-up and the first handling
- * of each channel name, which liblcm caches) and the last COMMAND (the final
+ * TICK_ALLOC_SKIP-th COMMAND (default 50, past start-up) and the last COMMAND (the final
  * HOLD) are the ticks' allocations. At exit it writes
  *   commands=N window_commands=W window_allocs=A main_allocs=T
  * to $TICK_ALLOC_OUT. Test support only, never linked into products. */
