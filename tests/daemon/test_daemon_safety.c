@@ -2,8 +2,9 @@
  * statically, no LCM traffic): torque shaping at its boundaries
  * (saturation, rate limit, ramp after HOLD), the mode machine (stale HOLD
  * recovering by itself, other faults only after clear_fault, STOPPED never
- * restarting by itself), controller acceptance of targets, and that a
- * compute + shape step allocates nothing. */
+ * restarting by itself), controller acceptance of targets, that a
+ * compute + shape step allocates nothing, and one tick over memq whose
+ * controller output overflows: a HOLD command and a latched fault. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -185,6 +186,70 @@ static void test_targets_by_controller_and_no_alloc(void **unused)
     drop(d);
 }
 
+/* memq (in-process): the COMMANDs a tick publishes */
+typedef struct seen {
+    int n;
+    armlcm_command_t last;
+} seen;
+
+static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    seen *s = u;
+    (void)ch;
+    if (armlcm_command_t_decode(rb->data, 0, (int)rb->data_size, &s->last) >= 0)
+        s->n++;
+}
+
+static void test_tick_nonfinite_output_holds(void **unused)
+{
+    armctld *d = make();
+    char err[ARMCTLD_ERRLEN];
+    armlcm_target_t t;
+    seen got;
+    int reason;
+    (void)unused;
+    memset(&got, 0, sizeof got);
+    strcpy(d->cfg.prefix, "UT");
+    strcpy(d->cfg.lcm_url, "memq://");
+    d->cfg.lockstep = 1;
+    d->cmd_state_utime = -1;
+    d->info_cap = 1 << 16;
+    d->info_buf = malloc(d->info_cap);
+    assert_int_equal(armctld_io_open(d, err, sizeof err), ARMCTL_OK);
+    lcm_subscribe(d->lc, "UT_COMMAND", on_cmd, &got);
+    memset(&t, 0, sizeof t);
+    t.kind = ARMLCM_TARGET_T_KIND_TASK;
+    t.position[0] = -0.4;
+    t.ctrlr_dof[0] = t.ctrlr_dof[1] = t.ctrlr_dof[2] = 1;
+    t.ref_frame = ARMLCM_TARGET_T_FRAME_EE;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    armctld_safety_set_mode(d, S_RUNNING, 0, 0);
+    d->state_new = 1;
+    armctld_loop_tick(d, 1000, 0, 0);
+    while (lcm_handle_timeout(d->lc, 0) > 0)
+        ;
+    assert_int_equal(got.n, 1);
+    assert_int_equal(got.last.mode, ARMLCM_COMMAND_T_MODE_TORQUE);
+    assert_int_equal(d->mode, S_RUNNING);
+    /* finite but absurd velocities (the I/O layer drops these; the tick must
+     * still never pass on what the controller makes of them) */
+    for (int i = 0; i < d->n; i++)
+        d->state.dq[i] = 1e308;   /* kv M dq overflows */
+    d->state.seq = 1;
+    d->state_new = 1;
+    armctld_loop_tick(d, 2000, 0, 0);
+    while (lcm_handle_timeout(d->lc, 0) > 0)
+        ;
+    assert_int_equal(got.n, 2);
+    assert_int_equal(got.last.mode, ARMLCM_COMMAND_T_MODE_HOLD);
+    assert_int_equal(d->mode, S_HOLD);
+    assert_true(d->fault == ARMLCM_STATUS_T_FAULT_NONFINITE_OUTPUT ||
+                d->fault == ARMLCM_STATUS_T_FAULT_CONTROLLER_ERROR);
+    armctld_io_close(d);
+    free(d->info_buf);
+    drop(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -193,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_other_faults_need_clear),
         cmocka_unit_test(test_stopped_stays_stopped),
         cmocka_unit_test(test_targets_by_controller_and_no_alloc),
+        cmocka_unit_test(test_tick_nonfinite_output_holds),
     };
     return cmocka_run_group_tests_name("daemon_safety", tests, NULL, NULL);
 }
