@@ -9,7 +9,8 @@
  *       of the medians (target <= 10 us).
  *   bench_daemon rtf ARMCTLD ARMSIM SECONDS
  *       lockstep_rtf_ur5: armsim and armctld in lockstep reaching a target;
- *       rtf = simulated seconds per wall second (target >= 20).
+ *       rtf = simulated seconds per wall second (target >= 20); median and
+ *       p99 of the wall time per step (between consecutive STATEs).
  *   bench_daemon jitter ARMCTLD ARMSIM SECONDS
  *       daemon_jitter_1khz: armctld realtime at 1 kHz against armsim
  *       realtime for SECONDS; the whole run's wake-up jitter (p50, p99, max)
@@ -39,6 +40,8 @@ typedef struct wire {
     int64_t states;
     int64_t status_overruns;
     int64_t pong_count;
+    double *arrivals;          /* rtf: wall time of each STATE (capacity cap) */
+    int n_arrivals, cap;
 } wire;
 
 static void sleep_s(double s)
@@ -86,6 +89,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u)
     if (armctl_msg_decode_state(rb->data, rb->data_size, &s, NULL) == ARMCTL_OK) {
         w->state_utime = s.utime;
         w->states++;
+        if (w->arrivals && w->n_arrivals < w->cap)
+            w->arrivals[w->n_arrivals++] = bench_now_us();
     }
 }
 
@@ -253,6 +258,8 @@ static int bench_rtf(const char *armctld, const char *armsim, double seconds)
     /* warm up, then measure simulated time over a wall-clock window */
     for (double t = bench_now_us(); bench_now_us() - t < 0.5e6;)
         lcm_handle_timeout(w.lc, 50);
+    w.cap = 1000000;
+    w.arrivals = malloc(sizeof(double) * (size_t)w.cap);
     u0 = w.state_utime;
     s0 = w.states;
     t0 = bench_now_us();
@@ -260,6 +267,7 @@ static int bench_rtf(const char *armctld, const char *armsim, double seconds)
         lcm_handle_timeout(w.lc, 50);
     u1 = w.state_utime;
     s1 = w.states;
+    w.cap = 0;
     stop(d);
     stop(sim);
     lcm_destroy(w.lc);
@@ -268,11 +276,16 @@ static int bench_rtf(const char *armctld, const char *armsim, double seconds)
         return 1;
     }
     {
-        double sim_s = (double)(u1 - u0) * 1e-6, wall_s = (t1 - t0) * 1e-6;
-        double per_step = (t1 - t0) / (double)(s1 - s0);
-        printf("bench: lockstep_rtf_ur5 median_us=%.1f p99_us=%.1f rtf=%.1f target_rtf=20 sim_s=%.2f wall_s=%.2f\n",
-               per_step, per_step, sim_s / wall_s, sim_s, wall_s);
+        /* median / p99 of the wall time between consecutive states (one step each) */
+        double sim_s = (double)(u1 - u0) * 1e-6, wall_s = (t1 - t0) * 1e-6, med, p99;
+        int k = w.n_arrivals - 1;
+        for (int i = 0; i < k; i++)
+            w.arrivals[i] = w.arrivals[i + 1] - w.arrivals[i];
+        bench_stats(w.arrivals, k, &med, &p99);
+        printf("bench: lockstep_rtf_ur5 median_us=%.1f p99_us=%.1f rtf=%.1f target_rtf=20 sim_s=%.2f "
+               "wall_s=%.2f steps=%d\n", med, p99, sim_s / wall_s, sim_s, wall_s, k);
     }
+    free(w.arrivals);
     return 0;
 }
 
