@@ -7,8 +7,13 @@
 
 #include "armctl/xmacro.h"
 
-/* Largest matrix dimension / joint count the core handles with stack memory. */
+/* Largest matrix dimension / joint count the core handles with stack memory.
+ * Overridable (-DARMCTL_NMAX=7 shrinks every stack frame, e.g. for a
+ * microcontroller); the library and every file including these headers must
+ * be built with the same value (armctl_null's layout depends on it). */
+#ifndef ARMCTL_NMAX
 #define ARMCTL_NMAX 16
+#endif
 
 #define ARMCTL_STATUS_ENUM_(name, value, text) ARMCTL_##name = value,
 typedef enum armctl_status {
