@@ -7,6 +7,8 @@
 #   make test         build and run every test (cmocka + pytest)
 #   make demo         run the main demo
 #   make bench        run the benchmarks (prints `bench: NAME median_us=...` lines)
+#   make embedded     cross-build for a Cortex-M7 and report its stack (ARM=NAME; tools/embedded)
+#   make install      static library, headers, arms, armctl.pc into PREFIX (default /usr/local)
 #   make deps         install missing Debian packages and the .venv
 #   make clean        remove the build tree
 #
@@ -18,6 +20,7 @@
 #   sim/render/   headless rendering          sim/demo/  `make demo`
 #   tests/unit/   cmocka tests                tests/lcm/ LCM test helpers
 #   tests/support/ shared test helpers        tools/bench/ every benchmark
+#   tools/embedded/ Cortex-M7 build, install  tools/examples/embed/ embedding example
 # Fragments are read in any order (the test reads them reversed too): they
 # define what they export with plain names of build products, and refer to
 # another fragment's variables only lazily (recipes, `=` variables, or
@@ -66,10 +69,10 @@ BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
-.PHONY: all test demo bench deps clean _all _test _demo _bench
+.PHONY: all test demo bench embedded install deps clean _all _test _demo _bench
 .DEFAULT_GOAL := all
 
-all test demo bench:
+all test demo bench embedded install:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory _$@
 

@@ -67,18 +67,29 @@ def rules():
     return _rules()
 
 
+# The one second builder allowed: the embedded cross build (issue 20,
+# tools/embedded/module.mk) compiles core/src/*.c again with arm-none-eabi-gcc
+# into $(BUILD)/embedded/ only. That is a second toolchain over the same
+# sources, not a second owner: core/module.mk stays their only host builder.
+# (Its lines are not `cc` lines, so the flag checks below do not see them; on
+# purpose they take EMB_CFLAGS, not the host's CFLAGS/LDFLAGS.)
+def _cross_build(frm, target, source):
+    return (frm == "tools/embedded/module.mk" and target.startswith(BUILD + "/embedded/")
+            and re.match(r"core/src/[^/]+\.c$", source))
+
+
 def test_each_c_file_is_built_by_its_own_folders_fragment(rules):
     sources = subprocess.run(["git", "ls-files", "*.c"], cwd=REPO, capture_output=True, text=True,
                              check=True).stdout.split()
     assert sources
     built_by = {s: set() for s in sources}
-    for frm, _target, prereqs in rules:
+    for frm, target, prereqs in rules:
         for p in prereqs:
             if not p.endswith(".c") or p.startswith(BUILD):
                 continue
             pat = re.compile(re.escape(p).replace("%", "[^/]+") + "$")   # a pattern rule's %
             for s in sources:
-                if pat.match(s):
+                if pat.match(s) and not _cross_build(frm, target, s):
                     built_by[s].add(frm)
     wrong = {s: sorted(f) for s, f in built_by.items() if f != {_owner(s)}}
     assert not wrong, f"source -> fragments building it (want exactly its own folder's): {wrong}"

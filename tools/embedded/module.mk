@@ -116,3 +116,46 @@ _embedded: $$(EMB_PRODUCTS)
 # tests/embedded needs them: part of `make` / `make test` (make deps installs
 # the cross compiler and qemu; without them the build fails, it never skips).
 PYTEST_DEPS += $(EMB_PRODUCTS)
+
+# ---- make install -----------------------------------------------------------
+# `make install PREFIX=dir` (default /usr/local; DESTDIR is honoured):
+#   lib/libarmctl.a              the host library (core/module.mk's)
+#   include/armctl/*.h           the public headers
+#   lib/libarmctl_NAME.a         every generated arm (codegen's libNAME.a)
+#   include/armctl/arms/NAME.h   its header (it includes <armctl/model.h>)
+#   share/armctl/models/NAME.xml its MJCF model, for a simulator
+#   lib/pkgconfig/armctl.pc      Cflags/Libs, and modeldir
+# tools/examples/embed builds from these alone. $(BUILD)/stage/ is the same
+# install made by `make`, for that example.
+PREFIX         ?= /usr/local
+DESTDIR        ?=
+ARMCTL_VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' tools/pyproject.toml)
+ARMCTL_STAGE   := $(BUILD)/stage
+ARMCTL_STAGE_STAMP := $(ARMCTL_STAGE)/.installed
+
+# $(1) = where to copy, $(2) = the prefix written into armctl.pc
+define ARMCTL_INSTALL
+	install -d $(1)/lib/pkgconfig $(1)/include/armctl/arms $(1)/share/armctl/models
+	install -m 644 $(BUILD)/libarmctl.a $(1)/lib/libarmctl.a
+	install -m 644 core/include/armctl/*.h $(1)/include/armctl/
+	for a in $(ARM_NAMES); do \
+	  install -m 644 $(ARMS_DIR)/$$a/lib$$a.a $(1)/lib/libarmctl_$$a.a && \
+	  install -m 644 $(ARMS_DIR)/$$a/$$a.h $(1)/include/armctl/arms/$$a.h && \
+	  install -m 644 sim/models/$$a.xml $(1)/share/armctl/models/$$a.xml || exit 1; \
+	done
+	sed -e 's|@PREFIX@|$(2)|' -e 's|@VERSION@|$(ARMCTL_VERSION)|' tools/embedded/armctl.pc.in \
+	  > $(1)/lib/pkgconfig/armctl.pc
+endef
+
+ARMCTL_INSTALL_DEPS = $(BUILD)/libarmctl.a $(ARM_LIBS_A) $(wildcard core/include/armctl/*.h) tools/embedded/armctl.pc.in
+
+.PHONY: _install
+_install: $$(ARMCTL_INSTALL_DEPS)
+	$(call ARMCTL_INSTALL,$(DESTDIR)$(PREFIX),$(PREFIX))
+
+$(ARMCTL_STAGE_STAMP): $$(ARMCTL_INSTALL_DEPS)
+	rm -rf $(ARMCTL_STAGE)
+	$(call ARMCTL_INSTALL,$(ARMCTL_STAGE),$(abspath $(ARMCTL_STAGE)))
+	touch $@
+
+ALL_TARGETS += $(ARMCTL_STAGE_STAMP)
