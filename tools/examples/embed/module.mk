@@ -5,7 +5,6 @@
 # fresh `make install PREFIX=...` with this folder's Makefile and runs it.
 $(BIN)/embed_loop: tools/examples/embed/embed_loop.c $$(ARMCTL_STAGE_STAMP)
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(OPT) $(USER_CFLAGS) -I$(ARMCTL_STAGE)/include $(LDFLAGS) -o $@ $< \
-	  -L$(ARMCTL_STAGE)/lib -larmctl_ur5 -larmctl -lm $(MUJOCO_LIBS)
+	$(CC) $(CSTD) $(OPT) $(USER_CFLAGS) -I$(ARMCTL_STAGE)/include $(LDFLAGS) -o $@ $< -L$(ARMCTL_STAGE)/lib -larmctl_ur5 -larmctl -lm $(MUJOCO_LIBS)
 
 ALL_TARGETS += $(BIN)/embed_loop
