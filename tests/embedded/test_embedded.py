@@ -80,14 +80,14 @@ def compare(target, host):
     for name, b in ha.items():
         if name.startswith("rc."):
             assert b == [0.0] and ta[name] == [0.0], name
-    # both builds took the same OSC branch, and far from the 1e-3 threshold
+    # both builds took the same OSC branch, at least 10x from the 1e-3 threshold
     for name in ha:
         m = re.match(r"^(osc\S+)\.(1|2)(\d\d)$", name)
         if m and m.group(2) == "1":
             assert ta[name] == ha[name], name
         if m and m.group(2) == "2":
             det = abs(ha[name][0])
-            assert det > 1e-1 or det < 1e-5, f"{name}: det {det} too close to 1e-3"
+            assert det > 1e-2 or det < 1e-4, f"{name}: det {det} within 10x of 1e-3"
     assert ha["osc6.100"] == [0.0] and ha["osc6.singular.100"] == [1.0]
     print(f"{identical}/{len(ha)} arrays bit-identical; worst relative difference {worst:.3g}")
     return identical

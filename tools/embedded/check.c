@@ -288,11 +288,37 @@ static void osc_case(const armctl_model *m, const char *name, const armctl_osc_c
     }
 }
 
+/* Of the states 0..2, the one whose task-space det(Lambda^-1) under cfg is
+ * largest: as far above OSC's 1e-3 threshold as these states get (UR5 ~1e6,
+ * Jaco2 ~0.07 for six task DOF), so both builds take the regular branch.
+ * Both builds make the same choice (the determinants agree to rounding and
+ * are not close to one another). */
+static int best_state(const armctl_model *m, const armctl_osc_config *cfg)
+{
+    armctl_osc_config k = *cfg;
+    k.n_null = 0;
+    armctl_osc c;
+    double q[N], dq[N], u[N];
+    const double target[6] = {0, 0, 0, 0, 0, 0};
+    int best = 0;
+    double best_det = -1.0;
+    for (int s = 0; s < 3; s++) {
+        state(m, s, q, dq);
+        if (armctl_osc_init(&c, m, &k, work, sizeof work) ||
+            armctl_osc_generate(&c, q, dq, target, NULL, m->ee_frame, NULL, u))
+            continue;
+        if (c.det > best_det) {
+            best_det = c.det;
+            best = s;
+        }
+    }
+    return best;
+}
+
 static void controllers(const armctl_model *m)
 {
     const int n = m->ndof;
     double q[N], dq[N], qs[N], dqs[N], u[N];
-    state(m, 1, q, dq);
 
     armctl_null damp;
     status("rc.damping", armctl_null_damping_init(&damp, m, 2.0, 1));
@@ -309,6 +335,9 @@ static void controllers(const armctl_model *m)
     const double target[6] = {0.25, -0.15, 0.45, 0.2, -0.3, 0.5};
     const double tvel[6] = {0.05, 0.0, -0.02, 0.0, 0.1, 0.0};
     const double off[3] = {0.0, 0.0, 0.03};
+    const int k = best_state(m, &cfg);
+    put_scalar("state", -1, (double)k);
+    state(m, k, q, dq);
     osc_case(m, "osc6", &cfg, q, dq, target, NULL, NULL, 1);
     osc_case(m, "osc6.tvel", &cfg, q, dq, target, tvel, off, 1);
     if (singular_state(m, qs, dqs))
