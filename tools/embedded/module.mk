@@ -103,15 +103,18 @@ EMB_REPORT_INPUTS = $(EMB)/check_$(ARM).elf $(EMB_SMALL)/check_$(ARM).elf \
                     $(EMB)/qemu_$(ARM).txt $(EMB_SMALL)/qemu_$(ARM).txt \
                     tools/embedded/callgraph.py $(EMB)/config.txt
 
+# callgraph.py fails (and the report stays report.txt.tmp, shown) if the OSC
+# step's bound exceeds 8 KiB or a step reaches a function it may not.
 $(EMB)/report.txt: $(EMB_REPORT_INPUTS)
 	$(PY) tools/embedded/callgraph.py report --prefix $(EMB_PREFIX) --arm $(ARM) \
-	  --build $(EMB) --small $(EMB_SMALL) --nmax-small $(EMB_NMAX_SMALL) > $@.tmp && mv $@.tmp $@
-	@cat $@
+	  --build $(EMB) --small $(EMB_SMALL) --nmax-small $(EMB_NMAX_SMALL) > $@.tmp && mv $@.tmp $@ || \
+	  { cat $@.tmp; exit 1; }
 
 EMB_PRODUCTS = $(EMB)/report.txt $(BIN)/embedded_check_$(ARM)
 
 .PHONY: _embedded
 _embedded: $$(EMB_PRODUCTS)
+	@cat $(EMB)/report.txt
 
 # tests/embedded needs them: part of `make` / `make test` (make deps installs
 # the cross compiler and qemu; without them the build fails, it never skips).

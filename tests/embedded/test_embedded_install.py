@@ -15,7 +15,9 @@ BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 
 
 def _env(**extra):
-    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MAKELEVEL", "MFLAGS")}
+    """The environment without the outer make's variables: a user's shell, not make test's."""
+    drop = ("MAKEFLAGS", "MAKELEVEL", "MFLAGS", "CFLAGS", "CPPFLAGS", "LDFLAGS")
+    env = {k: v for k, v in os.environ.items() if k not in drop}
     env.update(extra)
     return env
 
