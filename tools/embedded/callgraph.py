@@ -410,6 +410,9 @@ def report(args):
     out("Worst-case stack (bytes) from the linked ELF's call graph (tools/embedded/callgraph.py):")
     out("frames from gcc -fstack-usage, libm/libc from their disassembly; calls through the")
     out("descriptor bounded by the deepest of the arm's functions (with their callees).")
+    out("Over-approximations, all on the safe side: every branch counts (e.g. armctl_null_generate's")
+    out("own M(q) call, which an OSC never makes: it passes its M), a tail call counts as a call,")
+    out("and libm frames are the sum of all their stack-pointer decrements.")
     out("")
     target = 8192
     summary = {}

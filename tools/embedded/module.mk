@@ -46,8 +46,9 @@ EMB_CFLAGS_ALL = $(CSTD) $(OPT) -g $(EMB_ARCH) -ffreestanding -fbuiltin -fno-mat
 EMB_LDFLAGS_ALL = $(EMB_ARCH) -nostdlib -Wl,--gc-sections -Ttools/embedded/mps2_an500.ld $(EMB_LDFLAGS)
 EMB_CORE_OBJS = $(patsubst core/src/%.c,$(1)/core/%.o,$(sort $(wildcard core/src/*.c)))
 EMB_HDRS     := $(wildcard core/include/armctl/*.h) $(wildcard core/src/*.h) tools/embedded/include/assert.h
-# the qemu command line (tests/embedded uses the same)
-EMB_QEMU_RUN  = $(EMB_QEMU) -M mps2-an500 -display none -monitor none -serial none \
+# the qemu command line (tests/embedded uses the same); a run that never
+# reaches its semihosting exit is killed rather than hanging the build
+EMB_QEMU_RUN  = timeout 120 $(EMB_QEMU) -M mps2-an500 -display none -monitor none -serial none \
                 -semihosting-config enable=on,target=native -kernel
 
 # One variant of the cross build: $(1) = output dir, $(2) = extra -D flags.
