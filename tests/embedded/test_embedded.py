@@ -183,3 +183,22 @@ def test_stack_bound_report(image, image_small):
     assert re.search(r"^  core\s+\d+ ", report, re.M) and re.search(r"^  arm\s+\d+ ", report, re.M)
     assert re.search(r"^  controllers\s+\d+ ", report, re.M)
     assert "disallowed: none" in report
+
+
+def test_frame_parser_counts_every_stack_decrement():
+    """The disassembly frame rules the libm bound rests on, on the forms GCC and newlib use."""
+    d = cg._sp_decrement
+    assert d("push", "{r4, r5, r6, r7, lr}") == 20
+    assert d("stmdb", "sp!, {r4, r5, r6, r7, r8, r9, sl, fp, lr}") == 36
+    assert d("vpush", "{d8-d11}") == 32 and d("vpush", "{s16-s17}") == 8
+    assert d("vstmdb", "sp!, {d8-d9}") == 16
+    assert d("sub", "sp, #148") == 148 and d("sub.w", "sp, sp, #6080") == 6080
+    assert d("subw", "sp, sp, #2180") == 2180
+    assert d("strd", "r4, r5, [sp, #-8]!") == 8 and d("str.w", "lr, [sp, #-4]!") == 4
+    assert d("str", "r3, [sp, #4]") is None
+    assert d("sub", "sp, r3") == -1                 # alloca: no static bound
+    assert d("sub", "r3, sp, #8") is None and d("add", "sp, #16") is None
+    assert d("pop", "{r4, pc}") is None
+    for mn, base in (("bls.n", "b"), ("blt.w", "b"), ("bl", "bl"), ("blx", "blx"), ("bxne", "bx"),
+                     ("bleq", "bl"), ("cbz", "cbz"), ("b.w", "b")):
+        assert cg.BRANCH.match(mn).group(1) == base, mn

@@ -40,7 +40,8 @@ ALLOWED_LIBC = {"memcpy", "memset", "memmove", "__errno"}
 STEP_ROOTS = ("armctl_osc_generate", "armctl_joint_generate", "armctl_floating_generate",
               "armctl_path_next", "armctl_null_generate")
 
-BRANCH = re.compile(r"^(?:b|b\.n|b\.w|b(?:eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le)(?:\.n|\.w)?|cbz|cbnz)$")
+# a branch mnemonic: base, optional condition (inside an IT block, or B<c>), width
+BRANCH = re.compile(r"^(blx|bx|bl|b|cbz|cbnz)(eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?(\.n|\.w)?$")
 
 
 def _run(*cmd):
@@ -73,8 +74,8 @@ def _sp_decrement(mn, ops):
             return int(m.group(1))
         if re.match(r"^sp, (sp, )?r\d+", ops):
             return -1
-    m = re.match(r"^r\d+, (?:r\d+, )?\[sp, #-(\d+)\]!$", ops)
-    if mn in ("str", "str.w", "strd") and m:
+    m = re.match(r"^\w+, (?:\w+, )?\[sp, #-(\d+)\]!$", ops)
+    if mn in ("str", "str.w", "strd", "vstr", "vstr.64") and m:
         return int(m.group(1))
     return None
 
@@ -151,18 +152,21 @@ class Image:
             elif d:
                 self.disasm_frame[cur] += d
             t = re.match(r"^(?:r\d+, )?([0-9a-f]+) <", ops)
-            if mn in ("bl", "blx") and t:
+            br = BRANCH.match(mn)
+            base = br.group(1) if br else None
+            if base in ("bl", "blx") and t:
                 callee = self.func_at(int(t.group(1), 16))
                 if callee:
                     self.calls[cur].add(callee)
-            elif mn in ("blx",) or (mn == "bx" and ops != "lr"):
-                self.indirect[cur] += 1
-            elif BRANCH.match(mn) and t:
+            elif base == "blx" or (base == "bx" and ops != "lr"):
+                self.indirect[cur] += 1                # through a register
+            elif base in ("b", "cbz", "cbnz") and t:
                 callee = self.func_at(int(t.group(1), 16))
                 if callee and callee != cur:
                     self.calls[cur].add(callee)    # tail call
-            elif mn.startswith(("ldr", "mov")) and ops.startswith("pc,") and "[sp]" not in ops:
-                self.indirect[cur] += 1
+            elif (mn.startswith(("ldr", "mov")) and ops.startswith("pc,")
+                  and "[sp]" not in ops and ops != "pc, lr"):
+                self.indirect[cur] += 1                # a computed jump (not a return)
 
     def _map(self):
         """origin[name] = the input file (object or archive member) of each function."""
