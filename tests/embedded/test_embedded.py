@@ -9,10 +9,11 @@ arm-none-eabi-gcc; qemu-system-arm runs it here. Both come from `make deps`
 Tolerance of the comparison, per printed array: ||a - b||_inf <= 1e-12 *
 max(1, ||b||_inf) (b = host). In practice every array but the path rows is
 bit-identical: the same IEEE operations in the same order (no FMA
-contraction on either side, sqrt correctly rounded on both); the path rows
-go through libm's erf/expm1 (the Gaussian speed schedule) and sin/cos/atan2
-(the slerp), where newlib's fdlibm-derived routines and glibc's differ in
-the last bit for some arguments (measured: <= 1.2e-16 relative).
+contraction on either side, sqrt correctly rounded on both). The path rows
+differ, almost only in their Euler-angle columns: the slerp's sin/cos and
+the quaternion-to-Euler atan2 go through libm, where newlib's
+fdlibm-derived routines and glibc's round differently in the last bit for
+some arguments (measured: <= 1.2e-16 relative).
 """
 import os
 import pathlib
