@@ -127,6 +127,9 @@ def test_failed_assert_is_a_trap(image):
 
 
 def test_step_reaches_only_core_arm_libm_and_memory_functions(image):
+    roots = cg.step_roots(image)
+    assert {"armctl_osc_generate", "armctl_joint_generate", "armctl_floating_generate",
+            "armctl_null_generate", "armctl_path_next"} <= set(roots)
     reach, targets = cg.step_reach(image, ARM)
     # the arm's functions come from the descriptor's pointers, added explicitly
     assert targets == {f"{ARM}_{f}" for f in ("T", "J", "dJ", "M", "g", "C", "Cdq", "osc_terms")}

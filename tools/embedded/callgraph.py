@@ -37,8 +37,11 @@ import sys
 # it returns a pointer into newlib's static reentrancy struct; no I/O, no
 # heap, no lock).
 ALLOWED_LIBC = {"memcpy", "memset", "memmove", "__errno"}
-STEP_ROOTS = ("armctl_osc_generate", "armctl_joint_generate", "armctl_floating_generate",
-              "armctl_path_next", "armctl_null_generate")
+# Roots of "a step": every controller's armctl_*_generate in the image and
+# the path's next-row call (armctl_path_generate plans, and may call a user
+# shape: it is not a step).
+STEP_ROOT = re.compile(r"^armctl_\w+_generate$")
+NOT_STEPS = {"armctl_path_generate"}
 
 # a branch mnemonic: base, optional condition (inside an IT block, or B<c>), width
 BRANCH = re.compile(r"^(blx|bx|bl|b|cbz|cbnz)(eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?(\.n|\.w)?$")
@@ -309,7 +312,9 @@ class Image:
         return [g for g in within if f in self.calls[g]]
 
 
-CONTROLLER_OBJS = {"osc.o", "nullspace.o", "joint_ctrl.o", "floating.o"}
+# The core proper; every other object of core/src is a controller (osc,
+# nullspace, joint_ctrl, floating, and whatever controllers come next).
+CORE_OBJS = {"la.o", "rot.o", "path.o", "path_profiles.o", "status.o", "consts.o"}
 
 
 def part_of(f):
@@ -323,7 +328,7 @@ def part_of(f):
         return "libgcc"
     if "libarmctl.a(" in f or "/core/" in f:
         obj = member.group(1) if member else pathlib.Path(f).name
-        return "controllers" if obj in CONTROLLER_OBJS else "core"
+        return "core" if obj in CORE_OBJS else "controllers"
     if "/arms/" in f:
         return "arm"
     return "program"
@@ -332,7 +337,12 @@ def part_of(f):
 def step_reach(img, arm):
     """Everything reachable from a controller step or a path row, the arm's functions included."""
     targets = img.descriptor_targets(arm + "_model")
-    return img.reachable(list(STEP_ROOTS) + sorted(targets)), targets
+    return img.reachable(step_roots(img) + sorted(targets)), targets
+
+
+def step_roots(img):
+    roots = sorted(f for f in img.funcs if STEP_ROOT.match(f) and f not in NOT_STEPS)
+    return roots + ["armctl_path_next"]
 
 
 def sizes_linked(img):
@@ -356,7 +366,7 @@ def sizes_objects(prefix, build, arm):
     """{part: {text, data, bss}} of the compiled objects, everything in them (before --gc-sections)."""
     objs = {"core": [], "controllers": [], "arm": [pathlib.Path(build) / "arms" / arm / (arm + ".o")]}
     for o in sorted((pathlib.Path(build) / "core").glob("*.o")):
-        objs["controllers" if o.name in CONTROLLER_OBJS else "core"].append(o)
+        objs["core" if o.name in CORE_OBJS else "controllers"].append(o)
     out = {}
     for part, files in objs.items():
         tot = {"text": 0, "data": 0, "bss": 0}
@@ -459,7 +469,7 @@ def report(args):
     by = {}
     for f in reach:
         by.setdefault(img.kind(f), []).append(f)
-    out("Reachable from a controller step or a path row (roots: " + ", ".join(STEP_ROOTS) +
+    out("Reachable from a controller step or a path row (roots: " + ", ".join(step_roots(img)) +
         " and the descriptor's functions):")
     for k in ("core", "controllers", "arm", "libm", "libc", "libgcc", "program"):
         if k in by:
@@ -483,7 +493,7 @@ def report(args):
         out(f"  {part:12s} {ot}   {l_['text']:13d} {l_['data']:6d} {l_['bss']:6d}")
     out("  (objects: everything compiled, before --gc-sections; linked: what check_"
         f"{args.arm}.elf keeps; core = la, rot, path, status, consts; controllers = osc, nullspace, "
-        "joint_ctrl, floating; program = the check, start-up and its buffers)")
+        "joint_ctrl, floating and any other controller; program = the check, start-up and its buffers)")
     print("\n".join(lines))
     return 0 if osc16 <= target and not bad else 1
 
