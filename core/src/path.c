@@ -185,7 +185,10 @@ static int warp(const armctl_path *p, double *tb, double *len)
         } else {
             int rc = armctl_path_pos_step(&p->pos, (double)k / (double)(N - 1), sh);
             if (rc)
-                return rc;
+                return rc;   /* NaN/Inf, or a user step's own failure */
+            for (int i = 0; i < 3; i++)
+                if (fabs(sh[i]) > ARMCTL_PATH_MAX_SHAPE)
+                    return ARMCTL_ERANGE;   /* path.h's bound: keeps the arc length finite */
             for (int i = 0; i < 3; i++)
                 cur[i] = p->start[i] + scale * (R[3 * i] * sh[0] + R[3 * i + 1] * sh[1]
                                                 + R[3 * i + 2] * sh[2]);
@@ -202,7 +205,17 @@ static int warp(const armctl_path *p, double *tb, double *len)
     return ARMCTL_OK;
 }
 
-/* The request's numbers: finite, speeds within their ranges, known flags. */
+/* Every |v[i]| <= bound. */
+static int all_within(const double *v, int n, double bound)
+{
+    for (int i = 0; i < n; i++)
+        if (!(fabs(v[i]) <= bound))
+            return 0;
+    return 1;
+}
+
+/* The request's numbers: finite, within path.h's bounds, speeds within
+ * their ranges, known flags. */
 static int validate(armctl_path *p, const armctl_path_request *req)
 {
     int rc;
@@ -218,10 +231,18 @@ static int validate(armctl_path *p, const armctl_path_request *req)
         return fail(p, "target_velocity", ARMCTL_ENONFINITE);
     if (!isfinite(req->max_angular_velocity))
         return fail(p, "max_angular_velocity", ARMCTL_ENONFINITE);
+    if (!all_within(req->start_position, 3, ARMCTL_PATH_MAX_POSITION))
+        return fail(p, "start_position", ARMCTL_ERANGE);
+    if (!all_within(req->target_position, 3, ARMCTL_PATH_MAX_POSITION))
+        return fail(p, "target_position", ARMCTL_ERANGE);
     if (!(req->max_velocity > 0.0))
         return fail(p, "max_velocity", ARMCTL_EINVAL);
+    if (req->max_velocity > ARMCTL_PATH_MAX_SPEED)
+        return fail(p, "max_velocity", ARMCTL_ERANGE);
     if (req->max_angular_velocity < 0.0)
         return fail(p, "max_angular_velocity", ARMCTL_EINVAL);
+    if (req->max_angular_velocity > ARMCTL_PATH_MAX_SPEED)
+        return fail(p, "max_angular_velocity", ARMCTL_ERANGE);
     if ((rc = check_speed(p, "start_velocity", req->start_velocity, req->max_velocity)))
         return rc;
     if ((rc = check_speed(p, "target_velocity", req->target_velocity, req->max_velocity)))
@@ -396,6 +417,19 @@ int armctl_path_generate(armctl_path *p, const armctl_path_request *req)
         }
     }
     *p = n;
+    return ARMCTL_OK;
+}
+
+int armctl_path_plan_rows(armctl_path *p, const armctl_path_request *req, int *n_rows)
+{
+    assert(p && req && n_rows && p->table);
+    armctl_path n = *p;   /* plan() writes no table: p is left as it was */
+    int rc = plan(&n, req);
+    if (rc) {
+        p->err_arg = n.err_arg;
+        return rc;
+    }
+    *n_rows = n.K + 1;
     return ARMCTL_OK;
 }
 

@@ -6,7 +6,8 @@
  * Every constructor checks abr_control's contract step(0) = [0,0,0],
  * step(1) = [1,1,1] (to ARMCTL_PATH_PROFILE_TOL) and reports the bad
  * argument by name in err_arg. FromPoints and user shapes keep pointers to
- * caller memory instead of copying it (no fixed capacity, no heap).
+ * caller memory instead of copying it (no fixed capacity, no heap). Values
+ * are bounded (path.h, ARMCTL_PATH_MAX_*) so that planning cannot overflow.
  *
  * Velocity profiles are described by a normalised shape g(tau) on [0, 1]
  * with a closed-form integral, so the planner can compute ramp distances
@@ -30,8 +31,9 @@ static void pos_clear(armctl_path_pos_profile *p, int kind, int n_sample_points)
     p->err_arg = NULL;
 }
 
-/* Shape evaluation without the range check (t is already in [0, 1]). */
-static void pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
+/* Shape evaluation without the range check (t is already in [0, 1]);
+ * ARMCTL_OK, or a user step's failure (negative status). */
+static int pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
 {
     switch (p->kind) {
     case ARMCTL_PATH_POS_LINEAR:
@@ -76,12 +78,19 @@ static void pos_eval(const armctl_path_pos_profile *p, double t, double out[3])
             out[i] = pp[3 * lo + i] + w * (pp[3 * hi + i] - pp[3 * lo + i]);
         break;
     }
-    case ARMCTL_PATH_POS_USER:
-        p->step(p->user, t, out);
+    case ARMCTL_PATH_POS_USER: {
+        /* preset: a step that reports success without writing gives NaN, not
+         * whatever the caller's stack held */
+        out[0] = out[1] = out[2] = NAN;
+        int rc = p->step(p->user, t, out);
+        if (rc)
+            return rc < 0 ? rc : ARMCTL_EINVAL;
         break;
+    }
     default:
         assert(!"unknown position profile kind");
     }
+    return ARMCTL_OK;
 }
 
 /* Shared tail of every constructor: sample count and the endpoint contract. */
@@ -92,8 +101,13 @@ static int pos_finish(armctl_path_pos_profile *p, const char *shape_arg)
         p->err_arg = "n_sample_points";
         return ARMCTL_EINVAL;
     }
-    pos_eval(p, 0.0, a);
-    pos_eval(p, 1.0, b);
+    int rc = pos_eval(p, 0.0, a);
+    if (!rc)
+        rc = pos_eval(p, 1.0, b);
+    if (rc) {
+        p->err_arg = shape_arg;
+        return rc;
+    }
     if (!armctl_la_all_finite(a, 3) || !armctl_la_all_finite(b, 3)) {
         p->err_arg = shape_arg;
         return ARMCTL_ENONFINITE;
@@ -159,6 +173,10 @@ int armctl_path_pos_ellipse(armctl_path_pos_profile *p, double horz_stretch,
         p->err_arg = "plane";
         return ARMCTL_EINVAL;
     }
+    if (fabs(horz_stretch) > ARMCTL_PATH_MAX_STRETCH) {
+        p->err_arg = "horz_stretch";
+        return ARMCTL_ERANGE;
+    }
     p->horz_stretch = horz_stretch;
     p->plane[0] = axis_index(plane[0]);
     p->plane[1] = axis_index(plane[1]);
@@ -186,6 +204,11 @@ int armctl_path_pos_points(armctl_path_pos_profile *p, const double times[],
         p->err_arg = "y";
         return ARMCTL_ENONFINITE;
     }
+    for (int i = 0; i < 3 * m; i++)
+        if (fabs(points[i]) > ARMCTL_PATH_MAX_SHAPE) {
+            p->err_arg = "y";
+            return ARMCTL_ERANGE;
+        }
     for (int i = 1; i < m; i++)
         if (!(times[i] > times[i - 1])) {
             p->err_arg = "x";
@@ -222,7 +245,9 @@ int armctl_path_pos_step(const armctl_path_pos_profile *p, double t, double out[
         return ARMCTL_ENONFINITE;
     if (t < 0.0 || t > 1.0)
         return ARMCTL_EINVAL;
-    pos_eval(p, t, out);
+    int rc = pos_eval(p, t, out);
+    if (rc)
+        return rc;
     return armctl_la_all_finite(out, 3) ? ARMCTL_OK : ARMCTL_ENONFINITE;
 }
 
@@ -248,6 +273,10 @@ static int vel_common(armctl_path_vel_profile *v, int kind, double dt, double a)
     if (!(a > 0.0)) {
         v->err_arg = "acceleration";
         return ARMCTL_EINVAL;
+    }
+    if (a < ARMCTL_PATH_MIN_ACCELERATION || a > ARMCTL_PATH_MAX_ACCELERATION) {
+        v->err_arg = "acceleration";   /* path.h: the bounds that keep planning finite */
+        return ARMCTL_ERANGE;
     }
     v->dt = dt;
     v->acceleration = a;
@@ -275,9 +304,10 @@ int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double accel
         v->err_arg = "n_sigma";
         return ARMCTL_ENONFINITE;
     }
-    /* Below ~1e-3 the closed forms lose digits (the shape is then the
-     * linear ramp anyway); above ~37 e^(n^2/2) overflows in the shape. */
-    if (!(n_sigma >= 1e-3 && n_sigma <= 30.0)) {
+    /* Below ~1e-3 the constants lose digits (the shape is then the
+     * parabola tau (2 - tau) anyway); above ~37 e^(n^2/2) overflows in the
+     * shape and e^(-n^2/2) underflows. */
+    if (!(n_sigma >= ARMCTL_PATH_MIN_N_SIGMA && n_sigma <= ARMCTL_PATH_MAX_N_SIGMA)) {
         v->err_arg = "n_sigma";
         return ARMCTL_EINVAL;
     }
@@ -285,7 +315,7 @@ int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double accel
     v->g_h = 0.5 * n_sigma * n_sigma;
     v->g_eh = exp(-v->g_h);
     v->g_den = -expm1(-v->g_h);
-    v->g_erf = erf(n_sigma / PATH_SQRT2);
+    v->g_erfc = erfc(n_sigma / PATH_SQRT2);
     v->g_k = sqrt(ARMCTL_PI / 2.0) / n_sigma;
     v->shape_mean = armctl_path_vel_shape_integral(v, 1.0);
     return ARMCTL_OK;
@@ -308,15 +338,40 @@ double armctl_path_vel_shape(const armctl_path_vel_profile *v, double tau)
     return v->g_eh * expm1(v->g_h * tau * (2.0 - tau)) / v->g_den;
 }
 
+/* 8-point Gauss-Legendre nodes and weights on [-1, 1] (positive half). */
+static const double GL_X[4] = { 0.18343464249564980494, 0.52553240991632898582,
+                                0.79666647741362673959, 0.96028985649753623168 };
+static const double GL_W[4] = { 0.36268378337836198297, 0.31370664587788728734,
+                                0.22238103445337447054, 0.10122853629037625915 };
+
 double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double tau)
 {
     assert(v);
     tau = clamp01(tau);
     if (v->kind == ARMCTL_PATH_VEL_LINEAR)
         return 0.5 * tau * tau;
-    /* int_0^tau e^(-n^2 (u-1)^2 / 2) du = sqrt(pi/2)/n (erf(n/sqrt2) - erf(n(1-tau)/sqrt2)) */
-    double gauss = v->g_k * (v->g_erf - erf(v->n_sigma * (1.0 - tau) / PATH_SQRT2));
-    return (gauss - v->g_eh * tau) / v->g_den;
+    /* g's numerator is e^(-h) expm1(h u (2 - u)), so the integral is
+     *   [int_{1-tau}^1 e^(-h w^2) dw - e^(-h) tau] / den,
+     *   int_{1-tau}^1 e^(-h w^2) dw = sqrt(pi/2)/n (erfc(n(1-tau)/sqrt2) - erfc(n/sqrt2)).
+     * erfc keeps its relative precision where both terms are tiny (erf's
+     * 1 - 1 lost everything there: negative values near tau = 0 for
+     * n_sigma ~ 10, issue 16). The subtraction of e^(-h) tau still cancels
+     * where h tau is small (the integrand is then ~ e^(-h) h u (2 - u)): there
+     * 8-point Gauss-Legendre on the non-negative expm1 form is exact to
+     * rounding (x = h u (2 - u) <= 2 h tau <= 1: a polynomial-like integrand,
+     * the degree-16 remainder ~ 1/16! relative). */
+    if (v->g_h * tau <= 0.5) {
+        double half = 0.5 * tau, sum = 0.0;
+        for (int i = 0; i < 4; i++)
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                double u = half * (1.0 + sgn * GL_X[i]);
+                sum += GL_W[i] * expm1(v->g_h * u * (2.0 - u));
+            }
+        return v->g_eh * half * sum / v->g_den;
+    }
+    double gauss = v->g_k * (erfc(v->n_sigma * (1.0 - tau) / PATH_SQRT2) - v->g_erfc);
+    double r = (gauss - v->g_eh * tau) / v->g_den;
+    return r > 0.0 ? r : 0.0;   /* (h tau > 1/2: r is well above rounding) */
 }
 
 double armctl_path_vel_ramp_time(const armctl_path_vel_profile *v, double v0, double v1)

@@ -512,7 +512,7 @@ def test_angular_limit_random(case):
 def test_angular_limit_not_binding_is_bit_identical():
     planner = PathPlanner(pp.Ellipse(horz_stretch=0.3), vp.Gaussian(dt=DT, acceleration=1))
     cases = [  # (start, target, orientations, limits that do not bind)
-        ([0, 0, 0], [0.3, 0.4, 0], ([0, 0, 0], [0, 0.1, 0]), (None, 0, 1.0, 6.0, 1e300)),
+        ([0, 0, 0], [0.3, 0.4, 0], ([0, 0, 0], [0, 0.1, 0]), (None, 0, 1.0, 6.0, 1e4)),   # 1e4: ARMCTL_PATH_MAX_SPEED
         ([0.1, 0, 0], [0.1, 0, 0], ([0, 0, 0], [0, 0, 1.0]), (None, 0, 1.0, 2.0)),   # pure: w >= max
         ([0, 0, 0], [0, 0, 1e-4], ([0.7, 0, 0], [0.7, 0, 0]), (None, 0, 1e-6)),       # no turn
         ([0, 0, 0], [0, 0, 1e-4], None, (None, 0, 1e-6)),                              # no orientation
@@ -550,3 +550,175 @@ def test_angular_limit_bad_input():
     path = planner.generate_path(p, p, 2.0, max_angular_velocity=0.5, start_velocity=0.4, **kw)
     assert planner.chosen_max_velocity == 0.5
     assert np.linalg.norm(path[:, 9:12], axis=1).max() <= 0.5 + 1e-9
+
+
+# ---- issue 16: planner defects 3-7 -------------------------------------------
+
+def _mp_integral(ns, tau):
+    """int_0^tau g(u) du of the Gaussian shape: abr_control's erf closed form
+    at 320 digits (mpmath; the erf(a) - erf(b) cancellation that broke the
+    double version costs < 250 digits here), as a float."""
+    import mpmath
+    with mpmath.workdps(320):
+        n, t = mpmath.mpf(ns), mpmath.mpf(tau)
+        h, r2 = n * n / 2, mpmath.sqrt(2)
+        gauss = mpmath.sqrt(mpmath.pi / 2) / n * (mpmath.erf(n / r2) - mpmath.erf(n * (1 - t) / r2))
+        return float((gauss - mpmath.exp(-h) * t) / -mpmath.expm1(-h))
+
+
+@pytest.mark.parametrize("ns", [1e-3, 1.0, 3.0, 10.0, 17.5, 30.0])
+def test_gaussian_shape_integral_exact_over_documented_range(ns):
+    """Defect 3: the closed form was erf(a) - erf(b) with both ~1 and went
+    negative near tau = 0 for n_sigma ~ 10; it is now accurate (against a
+    40-digit quadrature) and non-negative for every accepted n_sigma."""
+    g = vp.Gaussian(dt=DT, acceleration=1, n_sigma=ns)
+    L = vp._cpath.lib()
+    for tau in (1e-12, 1e-8, 1e-5, 1e-3, 0.01, 0.04, 0.1, 0.3, 0.6, 0.95, 1.0):
+        got = L.armctl_path_vel_shape_integral(vp._cpath.addr(g._c), tau)
+        want = _mp_integral(ns, tau)
+        assert got >= 0.0
+        assert got == pytest.approx(want, rel=1e-12, abs=1e-300), (ns, tau)
+
+
+@pytest.mark.parametrize("ns", [10, 20, 30])
+def test_wide_gaussian_with_orientation_plans(ns):
+    """Defect 3 as reported: Gaussian(n_sigma=10) with orientations raised
+    path: ARMCTL_EINVAL after planning (the debug build asserted)."""
+    planner = PathPlanner(pp.Linear(), vp.Gaussian(dt=0.001, acceleration=1, n_sigma=ns))
+    path = planner.generate_path([0, 0, 0], [0.3, 0.2, 0.1], 1, start_orientation=[0, 0, 0],
+                                 target_orientation=[0, 0, 1])
+    assert np.isfinite(path).all()
+    assert np.all(np.diff(path[:, 0]) >= 0) and np.all(np.diff(path[:, 8]) >= 0)
+    assert path[-1, 8] == pytest.approx(1.0, abs=1e-12)
+    assert np.abs(path[-1, :3] - [0.3, 0.2, 0.1]).max() == 0
+
+
+def test_huge_finite_limits_refused_and_bounds_work():
+    """Defect 4: max_velocity = acceleration = 1e308 passed and overflowed (a 2 s
+    plan with Inf omega). Every value is bounded now; at the bounds all is finite."""
+    with pytest.raises(ValueError, match=r"^acceleration: ARMCTL_ERANGE"):
+        vp.Linear(dt=DT, acceleration=1e308)
+    with pytest.raises(ValueError, match=r"^acceleration: ARMCTL_ERANGE"):
+        vp.Gaussian(dt=DT, acceleration=1e-7)
+    planner = PathPlanner(pp.Linear(), vp.Linear(dt=DT, acceleration=1e6))
+    kw = dict(start_orientation=[0, 0, 0], target_orientation=[0, 0, 1])
+    for bad, name in ((dict(max_velocity=1e308), "max_velocity"),
+                      (dict(max_velocity=1e4 * (1 + 1e-12)), "max_velocity"),
+                      (dict(max_velocity=1, max_angular_velocity=1e308), "max_angular_velocity"),
+                      (dict(max_velocity=1, start_position=[0, 0, -1e300]), "start_position"),
+                      (dict(max_velocity=1, target_position=[2e6, 0, 0]), "target_position")):
+        args = dict(start_position=[0, 0, 0], target_position=[1, 0, 0], **kw)
+        args.update(bad)
+        with pytest.raises(ValueError, match=rf"^{name}: ARMCTL_ERANGE"):
+            planner.generate_path(**args)
+    with pytest.raises(ValueError, match=r"^horz_stretch: ARMCTL_ERANGE"):
+        pp.Ellipse(horz_stretch=1e300)
+    with pytest.raises(ValueError, match=r"^y: ARMCTL_ERANGE"):
+        pp.FromPoints([0, 0.5, 1], [[0, 1e5, 1], [0, 0, 1], [0, 0, 1]])
+    # at the bounds: 1 m at a = 1e6 cruises at sqrt(a L) = 1e3 m/s for T = 2 ms
+    path = planner.generate_path([0, 0, 0], [1, 0, 0], max_velocity=1e4, max_angular_velocity=1e4, **kw)
+    assert np.isfinite(path).all()
+    assert planner.chosen_max_velocity == pytest.approx(1e3, rel=1e-12)
+    assert planner.time_to_converge == pytest.approx(2e-3, rel=1e-12)
+    assert np.linalg.norm(path[:, 9:], axis=1).max() <= 1e3 * (1 + 1e-9)   # theta vc / L
+    big = PathPlanner(pp.Linear(), vp.Gaussian(dt=0.05, acceleration=1e6, n_sigma=30))
+    path = big.generate_path([-1e6] * 3, [1e6] * 3, max_velocity=1e4, **kw)
+    assert np.isfinite(path).all() and big.chosen_max_velocity == 1e4
+    assert np.abs(path[-1, :3] - 1e6).max() == 0
+
+
+def test_callback_keyboard_interrupt_and_system_exit_propagate():
+    """Defect 5: a step raising KeyboardInterrupt/SystemExit was swallowed by
+    the ctypes trampoline and warp() used uninitialised memory; now the C gets
+    a failure status and the exception reaches the caller unchanged."""
+    state = {"raise": None, "calls": 0}
+
+    def step(t):
+        state["calls"] += 1
+        if state["raise"] is not None and 0 < t < 1:
+            raise state["raise"]
+        return [t, t * t, t]
+
+    prof = pp.Callback(step, n_sample_points=100)
+    planner = PathPlanner(prof, vp.Linear(dt=DT, acceleration=1))
+    good = planner.generate_path([0, 0, 0], [0.2, 0.1, 0], max_velocity=0.5).copy()
+    for i, exc in enumerate((KeyboardInterrupt(), SystemExit(3))):
+        state["raise"], state["calls"] = exc, 0
+        with pytest.raises(type(exc)) as info:
+            planner.generate_path([0, 0, 0], [0.3, 0, 0.1], max_velocity=0.5)
+        assert info.value is exc
+        assert state["calls"] == 1          # the C stopped at the first failure
+        with pytest.raises(type(exc)):
+            prof.step(0.5)
+        # the running plan is intact and the planner still works
+        state["raise"] = None
+        assert np.array_equal(planner.path, good)
+        assert np.array_equal(planner.next(), good[i])   # the cursor was not rewound either
+        planner.next_at_n(0)
+    state["raise"] = ZeroDivisionError("boom")
+    with pytest.raises(ValueError, match=r"^step: raised ZeroDivisionError: boom") as info:
+        planner.generate_path([0, 0, 0], [0.3, 0, 0.1], max_velocity=0.5)
+    assert isinstance(info.value.__cause__, ZeroDivisionError)
+    state["raise"] = None
+    with pytest.raises(ValueError, match=r"^step: raised ValueError: must return 3 values"):
+        pp.Callback(lambda t: [t, t])
+    with pytest.raises(KeyboardInterrupt):
+        pp.Callback(lambda t: (_ for _ in ()).throw(KeyboardInterrupt()))
+
+
+def test_row_cap_refuses_before_allocating():
+    """Defect 6: dt = 1e-7 over 100 m asked numpy for ~45 GiB. Plans above
+    max_rows (default MAX_ROWS) raise a clear ValueError, allocate nothing and
+    keep the running plan."""
+    import armctl.path_planners as ap
+    assert ap.MAX_ROWS == 2_000_000
+    planner = PathPlanner(pp.Linear(), vp.Gaussian(dt=1e-7, acceleration=1))
+    small = planner.generate_path([0, 0, 0], [1e-4, 0, 0], max_velocity=0.5).copy()
+    with pytest.raises(ValueError, match=r"^path: \d+ rows .* more than max_rows = 2000000"):
+        planner.generate_path([0, 0, 0], [100, 0, 0], max_velocity=1)
+    assert np.array_equal(planner.path, small) and np.array_equal(planner.next(), small[0])
+    with pytest.raises(ValueError, match=r"^path: the ramp 0 -> 1.5 .* 1500000000 samples"):
+        vp.Linear(dt=1e-9).generate(0, 1.5)
+    capped = PathPlanner(pp.Linear(), vp.Linear(dt=DT, acceleration=1), max_rows=500)
+    n = len(PathPlanner(pp.Linear(), vp.Linear(dt=DT, acceleration=1)).generate_path(
+        [0, 0, 0], [0.2, 0, 0], max_velocity=1))
+    assert n > 500
+    with pytest.raises(ValueError, match=rf"^path: {n} rows"):
+        capped.generate_path([0, 0, 0], [0.2, 0, 0], max_velocity=1)
+    assert len(PathPlanner(pp.Linear(), vp.Linear(dt=DT, acceleration=1), max_rows=n).generate_path(
+        [0, 0, 0], [0.2, 0, 0], max_velocity=1)) == n
+    for bad in (0, -1, 2.5, "many"):
+        with pytest.raises(ValueError, match=r"^max_rows: "):
+            PathPlanner(pp.Linear(), vp.Linear(), max_rows=bad)
+
+
+def test_next_at_n_negative_and_from_points_copies():
+    """Defect 7: next_at_n(-1) returned the target (abr_control's path[-1]);
+    it is refused now. FromPoints aliased the caller's arrays (a later change
+    bypassed its checks); it copies them."""
+    planner = PathPlanner(pp.Linear(), vp.Linear(dt=DT, acceleration=1))
+    path = planner.generate_path([0, 0, 0], [0.2, 0, 0], max_velocity=1)
+    assert np.array_equal(planner.next_at_n(0), path[0])
+    assert np.array_equal(planner.next_at_n(10**9), path[-1])
+    assert np.array_equal(planner.next_at_n(np.int64(3)), path[3])
+    for bad in (-1, -len(path)):
+        with pytest.raises(ValueError, match=r"^n: must be >= 0"):
+            planner.next_at_n(bad)
+    with pytest.raises(ValueError, match=r"^n: must be an integer"):
+        planner.next_at_n(2.5)
+
+    x = np.array([0.0, 0.5, 1.0])
+    y = np.array([[0.0, 0.2, 1.0], [0.0, 0.8, 1.0], [0.0, 0.4, 1.0]])
+    prof = pp.FromPoints(x, y, n_sample_points=50)
+    before = prof.step(0.25).copy()
+    x[1], y[:, 1] = 0.9, 1e300     # would break the checked contract if aliased
+    assert np.array_equal(prof.step(0.25), before)
+    assert np.array_equal(before, [0.1, 0.4, 0.2])
+    with pytest.raises(ValueError):
+        prof.x[0] = 0.3            # the C's memory is read-only
+    # an N x 3 C-contiguous float array and a float time array: the old no-copy case
+    xt = np.array([0.0, 0.5, 0.75, 1.0])
+    yt = np.array([[0, 0, 0], [0.2, 0.8, 0.4], [0.5, 0.5, 0.5], [1, 1, 1]], dtype=float)
+    prof2 = pp.FromPoints(xt, yt, n_sample_points=50)
+    xt[1], yt[1] = 0.1, [5, 5, 5]
+    assert np.allclose(prof2.step(0.25), [0.1, 0.4, 0.2], rtol=0, atol=1e-15)

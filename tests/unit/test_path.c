@@ -83,19 +83,21 @@ static void test_pos_profiles(void **state)
     assert_string_equal(p.err_arg, "y");
 }
 
-static void half_step(void *user, double t, double out[3])
+static int half_step(void *user, double t, double out[3])
 {
     (void)user;
     out[0] = out[1] = out[2] = 0.5 * t;   /* breaks step(1) = 1 */
+    return 0;
 }
 
-static void square_step(void *user, double t, double out[3])
+static int square_step(void *user, double t, double out[3])
 {
     int *calls = user;
     ++*calls;
     out[0] = t * t;
     out[1] = t;
     out[2] = sqrt(t);
+    return 0;
 }
 
 static void test_user_profile(void **state)
@@ -605,7 +607,7 @@ static void test_angular_limit_not_binding(void **state)
     static double a[4000 * 12], b[4000 * 12];
     armctl_path p;
     armctl_path_request r;
-    const double limits[] = { 1.0, 5.0 + 1e-12, 1e300 };
+    const double limits[] = { 1.0, 5.0 + 1e-12, ARMCTL_PATH_MAX_SPEED };
     make_planner(&p, 1, NULL);
     for (int c = 0; c < 4; c++) {
         armctl_path_request_default(&r);
@@ -738,6 +740,319 @@ static void test_no_allocation(void **state)
     assert_int_equal(alloc_count(), 1);
 }
 
+
+/* ---- issue 16 ------------------------------------------------------------ */
+
+/* Simpson's rule over [0, tau] with n intervals, relative-accurate for the
+ * smooth integrand (the shape is evaluated in its expm1 form). */
+static double simpson_n(const armctl_path_vel_profile *v, double tau, int n)
+{
+    return simpson(v, 0.0, tau, n);
+}
+
+/* Defect 3: a wide Gaussian's integral was erf(a) - erf(b) with both ~1, so
+ * near tau = 0 it was rounding noise, negative half the time. */
+static void test_gaussian_wide_integral(void **state)
+{
+    (void)state;
+    const double sig[] = { ARMCTL_PATH_MIN_N_SIGMA, 1.0, 3.0, 5.0, 10.0, 20.0, ARMCTL_PATH_MAX_N_SIGMA };
+    const double taus[] = { 1e-12, 1e-9, 1e-6, 1e-4, 1e-3, 3e-3, 0.01, 0.02, 0.05, 0.1, 0.25,
+                            0.5, 0.75, 0.9, 1.0 };
+    for (size_t i = 0; i < sizeof sig / sizeof *sig; i++) {
+        armctl_path_vel_profile g;
+        assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 1.0, sig[i]), ARMCTL_OK);
+        for (size_t j = 0; j < sizeof taus / sizeof *taus; j++) {
+            double I = armctl_path_vel_shape_integral(&g, taus[j]);
+            double S = simpson_n(&g, taus[j], 20000);
+            assert_true(I >= 0.0);
+            if (!(fabs(I - S) <= 1e-10 * S + 1e-300))
+                fail_msg("n_sigma %g tau %g: integral %.17g, quadrature %.17g", sig[i], taus[j], I, S);
+        }
+        /* non-decreasing on a fine grid (to rounding), ending at shape_mean */
+        double prev = 0.0;
+        for (int k = 0; k <= 20000; k++) {
+            double I = armctl_path_vel_shape_integral(&g, k / 20000.0);
+            if (!(I >= prev * (1.0 - 1e-13)))
+                fail_msg("n_sigma %g: integral falls at tau %g: %.17g < %.17g", sig[i], k / 20000.0, I, prev);
+            prev = I;
+        }
+        assert_near(prev, g.shape_mean, 0.0);
+    }
+    /* the documented range is what the constructor accepts */
+    armctl_path_vel_profile g;
+    assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 1.0, 30.000001), ARMCTL_EINVAL);
+    assert_string_equal(g.err_arg, "n_sigma");
+    assert_int_equal(armctl_path_vel_gaussian(&g, 1e-3, 1.0, 0.00099), ARMCTL_EINVAL);
+}
+
+/* Defect 3 as the issue found it: a Gaussian(n_sigma = 10) path with an
+ * orientation failed (here: hit an assert) after planning. */
+static void test_gaussian_wide_with_orientation(void **state)
+{
+    (void)state;
+    const double sig[] = { 10.0, 20.0, 30.0 };
+    for (size_t i = 0; i < sizeof sig / sizeof *sig; i++) {
+        armctl_path p;
+        armctl_path_pos_profile pos;
+        armctl_path_vel_profile vel;
+        armctl_path_request r;
+        double row[12], prev[12];
+        assert_int_equal(armctl_path_pos_linear(&pos, 10), ARMCTL_OK);
+        assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, 1.0, sig[i]), ARMCTL_OK);
+        assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, sizeof mem_), ARMCTL_OK);
+        armctl_path_request_default(&r);
+        r.target_position[0] = 0.3;
+        r.target_position[1] = 0.2;
+        r.orientation = ARMCTL_PATH_ORIENT_EULER;
+        r.target_orientation[2] = 1.0;
+        assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+        int n = armctl_path_n_timesteps(&p);
+        assert_true(n > 100);
+        for (int k = 0; k < n; k++) {
+            assert_int_equal(armctl_path_next(&p, row), ARMCTL_OK);
+            for (int c = 0; c < 12; c++)
+                assert_true(isfinite(row[c]));
+            if (k > 0) {
+                assert_true(row[0] >= prev[0] && row[8] >= prev[8]);   /* never backwards */
+            }
+            memcpy(prev, row, sizeof row);
+        }
+        assert_near(row[0], 0.3, 0.0);
+        assert_near(row[8], 1.0, 1e-12);
+        assert_int_equal(armctl_path_sample(&p, 1e-9, row), ARMCTL_OK);
+        assert_true(row[0] >= 0.0 && row[8] >= 0.0);
+    }
+}
+
+/* Defect 4: every accepted value is bounded; just outside is ERANGE naming it. */
+static void test_bounds(void **state)
+{
+    (void)state;
+    armctl_path p;
+    armctl_path_request r;
+    armctl_path_vel_profile vel;
+    armctl_path_pos_profile pos;
+    const double up = 1.0 + 1e-12;
+
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, 1e308), ARMCTL_ERANGE);
+    assert_string_equal(vel.err_arg, "acceleration");
+    assert_int_equal(armctl_path_vel_gaussian(&vel, 1e-3, ARMCTL_PATH_MAX_ACCELERATION * up, 3.0), ARMCTL_ERANGE);
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, ARMCTL_PATH_MIN_ACCELERATION / up), ARMCTL_ERANGE);
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, 4.9406564584124654e-324), ARMCTL_ERANGE);
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, ARMCTL_PATH_MAX_ACCELERATION), ARMCTL_OK);
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, ARMCTL_PATH_MIN_ACCELERATION), ARMCTL_OK);
+
+    assert_int_equal(armctl_path_pos_ellipse(&pos, 1e300, "xy", 10), ARMCTL_ERANGE);
+    assert_string_equal(pos.err_arg, "horz_stretch");
+    assert_int_equal(armctl_path_pos_ellipse(&pos, -ARMCTL_PATH_MAX_STRETCH * up, "xy", 10), ARMCTL_ERANGE);
+    assert_int_equal(armctl_path_pos_ellipse(&pos, -ARMCTL_PATH_MAX_STRETCH, "xy", 10), ARMCTL_OK);
+    const double tt[3] = { 0.0, 0.5, 1.0 };
+    double pts[9] = { 0, 0, 0, 1e300, 0, 0, 1, 1, 1 };
+    assert_int_equal(armctl_path_pos_points(&pos, tt, pts, 3, 10), ARMCTL_ERANGE);
+    assert_string_equal(pos.err_arg, "y");
+    pts[3] = ARMCTL_PATH_MAX_SHAPE;
+    assert_int_equal(armctl_path_pos_points(&pos, tt, pts, 3, 10), ARMCTL_OK);
+
+    make_planner(&p, 0, NULL);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 1.0;
+    r.orientation = ARMCTL_PATH_ORIENT_EULER;
+    r.target_orientation[2] = 1.0;
+    armctl_path_request b = r;
+    b.max_velocity = 1e308;   /* the issue's case: it used to plan a 2 s path with Inf omega */
+    assert_int_equal(armctl_path_generate(&p, &b), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "max_velocity");
+    b.max_velocity = ARMCTL_PATH_MAX_SPEED * up;
+    assert_int_equal(armctl_path_generate(&p, &b), ARMCTL_ERANGE);
+    b = r;
+    b.max_angular_velocity = 1e308;
+    assert_int_equal(armctl_path_generate(&p, &b), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "max_angular_velocity");
+    b = r;
+    b.start_position[1] = -ARMCTL_PATH_MAX_POSITION * up;
+    assert_int_equal(armctl_path_generate(&p, &b), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "start_position");
+    b = r;
+    b.target_position[2] = 1e200;   /* used to overflow the distance: ENONFINITE for a finite input */
+    assert_int_equal(armctl_path_generate(&p, &b), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "target_position");
+    assert_int_equal(armctl_path_n_timesteps(&p), 0);
+}
+
+/* Plans at the bounds: every row finite, speeds and omega where the closed form puts them. */
+static void check_extreme(armctl_path *p, const armctl_path_request *r, double vmax_expect,
+                          double T_expect)
+{
+    double row[12];
+    assert_int_equal(armctl_path_generate(p, r), ARMCTL_OK);
+    assert_near(armctl_path_cruise_velocity(p), vmax_expect, 1e-9 * vmax_expect);
+    assert_near(armctl_path_time_to_converge(p), T_expect, 1e-9 * T_expect);
+    double L = p->D, wpeak = 0.0, vpeak = 0.0;
+    int n = armctl_path_n_timesteps(p);
+    for (int k = 0; k < n; k++) {
+        assert_int_equal(armctl_path_next(p, row), ARMCTL_OK);
+        for (int c = 0; c < 12; c++)
+            assert_true(isfinite(row[c]));
+        double v = sqrt(row[3] * row[3] + row[4] * row[4] + row[5] * row[5]);
+        double w = sqrt(row[9] * row[9] + row[10] * row[10] + row[11] * row[11]);
+        vpeak = v > vpeak ? v : vpeak;
+        wpeak = w > wpeak ? w : wpeak;
+    }
+    assert_true(vpeak <= vmax_expect * (1.0 + 1e-12));
+    assert_true(wpeak <= p->theta * vmax_expect / L * (1.0 + 1e-9));
+    for (int i = 0; i < 3; i++)
+        assert_near(row[i], r->target_position[i], 0.0);
+}
+
+static void test_bounds_extreme_plans(void **state)
+{
+    (void)state;
+    static double big[4 * 20];
+    armctl_path p;
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    armctl_path_request r;
+    assert_int_equal(armctl_path_pos_linear(&pos, 20), ARMCTL_OK);
+
+    /* fastest everything over 1 m: vc = sqrt(a L) = 1e3 < MAX_SPEED, T = 2 vc / a */
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, ARMCTL_PATH_MAX_ACCELERATION), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, big, sizeof big), ARMCTL_OK);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 1.0;
+    r.max_velocity = ARMCTL_PATH_MAX_SPEED;
+    r.max_angular_velocity = ARMCTL_PATH_MAX_SPEED;
+    r.orientation = ARMCTL_PATH_ORIENT_EULER;
+    r.target_orientation[0] = 3.0;
+    check_extreme(&p, &r, 1e3, 2e-3);
+
+    /* across the whole position box at the top speed (cruises at MAX_SPEED) */
+    assert_int_equal(armctl_path_vel_gaussian(&vel, 5e-2, ARMCTL_PATH_MAX_ACCELERATION,
+                                              ARMCTL_PATH_MAX_N_SIGMA), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, big, sizeof big), ARMCTL_OK);
+    for (int i = 0; i < 3; i++) {
+        r.start_position[i] = -ARMCTL_PATH_MAX_POSITION;
+        r.target_position[i] = ARMCTL_PATH_MAX_POSITION;
+    }
+    r.max_angular_velocity = 0.0;
+    double L = 2e6 * sqrt(3.0), V = ARMCTL_PATH_MAX_SPEED, A = ARMCTL_PATH_MAX_ACCELERATION;
+    /* ramps take V/A each and cover V/A * V * I; the cruise covers the rest */
+    double T = 2.0 * V / A + (L - 2.0 * V / A * V * vel.shape_mean) / V;
+    check_extreme(&p, &r, V, T);
+
+    /* slowest acceleration, tiniest move with a half turn (omega = theta v / L, large but finite) */
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, ARMCTL_PATH_MIN_ACCELERATION), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, big, sizeof big), ARMCTL_OK);
+    armctl_path_request_default(&r);
+    r.target_position[1] = 1e3 * ARMCTL_PATH_MIN_DISTANCE;
+    r.max_velocity = ARMCTL_PATH_MAX_SPEED;
+    r.orientation = ARMCTL_PATH_ORIENT_EULER;
+    r.target_orientation[2] = 3.1;
+    double vc = sqrt(ARMCTL_PATH_MIN_ACCELERATION * 1e-6);
+    check_extreme(&p, &r, vc, 2.0 * vc / ARMCTL_PATH_MIN_ACCELERATION);
+}
+
+/* Defect 5: a user step can fail; its status comes back and nothing it left in out is used. */
+struct step_ctl {
+    int calls, fail_at;   /* fail on call number fail_at (1-based), 0 = never */
+    int status;           /* what a failing call returns */
+    double t_fail;        /* also fail for t in (t_fail - 1e-3, t_fail + 1e-3) if t_fail >= 0 */
+    int silent;           /* return 0 without writing out */
+};
+
+static int ctl_step(void *user, double t, double out[3])
+{
+    struct step_ctl *c = user;
+    ++c->calls;
+    if ((c->fail_at && c->calls == c->fail_at) || (c->t_fail >= 0.0 && fabs(t - c->t_fail) < 1e-3))
+        return c->status;
+    if (c->silent && t > 0.0 && t < 1.0)
+        return 0;
+    out[0] = t;
+    out[1] = t * t;
+    out[2] = t > 0.4 && t < 0.6 && c->status == 99 ? 1e300 : t;   /* 99: out of bounds mid-way */
+    return 0;
+}
+
+static void test_user_step_failure(void **state)
+{
+    (void)state;
+    armctl_path_pos_profile pos;
+    armctl_path_vel_profile vel;
+    armctl_path p;
+    armctl_path_request r;
+    double out[3];
+    struct step_ctl c = { 0, 1, ARMCTL_ENOCONV, -1.0, 0 };
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 50), ARMCTL_ENOCONV);
+    assert_string_equal(pos.err_arg, "step");
+    c = (struct step_ctl){ 0, 2, 7, -1.0, 0 };   /* a positive return is a failure too */
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 50), ARMCTL_EINVAL);
+
+    c = (struct step_ctl){ 0, 0, ARMCTL_ESTATE, 0.5, 0 };
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 51), ARMCTL_OK);
+    assert_int_equal(armctl_path_pos_step(&pos, 0.5, out), ARMCTL_ESTATE);
+    assert_int_equal(armctl_path_pos_step(&pos, 0.25, out), ARMCTL_OK);
+    assert_int_equal(armctl_path_vel_linear(&vel, 1e-3, 1.0), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, sizeof mem_), ARMCTL_OK);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.2;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ESTATE);   /* t = 0.5 is sampled */
+    assert_string_equal(p.err_arg, "pos_profile");
+    assert_int_equal(armctl_path_n_timesteps(&p), 0);
+
+    /* a failure while the table is written (after the plan checked out): plan dropped */
+    c = (struct step_ctl){ 0, 0, ARMCTL_ENOCONV, -1.0, 0 };
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 51), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, sizeof mem_), ARMCTL_OK);
+    c.calls = 0;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    assert_int_equal(c.calls, 2 * 49);   /* 49 inner samples, planned then written */
+    c.calls = 0;
+    c.fail_at = 49 + 10;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ENOCONV);
+    assert_string_equal(p.err_arg, "pos_profile");
+    assert_int_equal(armctl_path_n_timesteps(&p), 0);
+
+    /* success without writing: the preset NaN, not stack garbage */
+    c = (struct step_ctl){ 0, 0, 0, -1.0, 1 };
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 51), ARMCTL_OK);
+    assert_int_equal(armctl_path_pos_step(&pos, 0.5, out), ARMCTL_ENONFINITE);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, sizeof mem_), ARMCTL_OK);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ENONFINITE);
+
+    /* a finite shape beyond ARMCTL_PATH_MAX_SHAPE (defect 4) */
+    c = (struct step_ctl){ 0, 0, 99, -1.0, 0 };
+    assert_int_equal(armctl_path_pos_user(&pos, ctl_step, &c, 51), ARMCTL_OK);
+    assert_int_equal(armctl_path_init(&p, &pos, &vel, NULL, mem_, sizeof mem_), ARMCTL_OK);
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_ERANGE);
+    assert_string_equal(p.err_arg, "pos_profile");
+}
+
+/* armctl_path_plan_rows: the count generate would give, p untouched. */
+static void test_plan_rows(void **state)
+{
+    (void)state;
+    static armctl_path p, before;
+    static double tb_before[NS * 4];
+    armctl_path_request r;
+    int n = -1;
+    make_planner(&p, 1, NULL);
+    armctl_path_request_default(&r);
+    r.target_position[0] = 0.5;
+    assert_int_equal(armctl_path_generate(&p, &r), ARMCTL_OK);
+    memcpy(&before, &p, sizeof p);
+    memcpy(tb_before, mem_, sizeof mem_);
+    armctl_path_request r2 = r;
+    r2.target_position[1] = 2.0;
+    assert_int_equal(armctl_path_plan_rows(&p, &r2, &n), ARMCTL_OK);
+    assert_memory_equal(&p, &before, sizeof p);
+    assert_memory_equal(mem_, tb_before, sizeof mem_);
+    assert_int_equal(armctl_path_generate(&p, &r2), ARMCTL_OK);
+    assert_int_equal(n, armctl_path_n_timesteps(&p));
+    r2.max_velocity = -1.0;
+    assert_int_equal(armctl_path_plan_rows(&p, &r2, &n), ARMCTL_EINVAL);
+    assert_string_equal(armctl_path_err_arg(&p), "max_velocity");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -755,6 +1070,12 @@ int main(void)
         cmocka_unit_test(test_angular_limit_not_binding),
         cmocka_unit_test(test_angular_limit_bad_input),
         cmocka_unit_test(test_no_allocation),
+        cmocka_unit_test(test_gaussian_wide_integral),
+        cmocka_unit_test(test_gaussian_wide_with_orientation),
+        cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_bounds_extreme_plans),
+        cmocka_unit_test(test_user_step_failure),
+        cmocka_unit_test(test_plan_rows),
     };
     return cmocka_run_group_tests_name("path", tests, NULL, NULL);
 }

@@ -48,9 +48,35 @@ enum {
 /* Tolerance of the step(0) = [0,0,0], step(1) = [1,1,1] contract check. */
 #define ARMCTL_PATH_PROFILE_TOL 1e-6
 
-/* User shape: write step(t) for t in [0, 1] into out. Must not allocate if
- * the path is used from a real-time loop (it is called while planning only). */
-typedef void (*armctl_path_step_fn)(void *user, double t, double out[3]);
+/* Bounds of every accepted value (issue 16): within them no intermediate of
+ * planning or sampling can overflow (positions 1e6 m and a shape of 1e4 give
+ * arc lengths below 1e21; times acceleration 1e6 that stays far from
+ * DBL_MAX; speeds up to 1e4 over lengths down to ARMCTL_PATH_MIN_DISTANCE
+ * keep omega below 1e14), and a value outside them is refused with
+ * ARMCTL_ERANGE naming it, by the constructor or by armctl_path_generate.
+ *   |position coordinate|                      <= ARMCTL_PATH_MAX_POSITION (m)
+ *   max, start, target and max angular speed   <= ARMCTL_PATH_MAX_SPEED (m/s, rad/s)
+ *   acceleration in [ARMCTL_PATH_MIN_ACCELERATION, ARMCTL_PATH_MAX_ACCELERATION]
+ *   Gaussian n_sigma in [ARMCTL_PATH_MIN_N_SIGMA, ARMCTL_PATH_MAX_N_SIGMA]
+ *   |shape value| (any axis, any t)           <= ARMCTL_PATH_MAX_SHAPE (points,
+ *       user shapes; an ellipse's |horz_stretch| <= ARMCTL_PATH_MAX_STRETCH) */
+#define ARMCTL_PATH_MAX_POSITION 1e6
+#define ARMCTL_PATH_MAX_SPEED 1e4
+#define ARMCTL_PATH_MIN_ACCELERATION 1e-6
+#define ARMCTL_PATH_MAX_ACCELERATION 1e6
+#define ARMCTL_PATH_MIN_N_SIGMA 1e-3
+#define ARMCTL_PATH_MAX_N_SIGMA 30.0
+#define ARMCTL_PATH_MAX_SHAPE 1e4
+#define ARMCTL_PATH_MAX_STRETCH 1e3
+
+/* User shape: write step(t) for t in [0, 1] into out and return 0, or
+ * return a negative armctl status (any other non-zero value counts as
+ * ARMCTL_EINVAL) to fail the call that evaluated it (constructor,
+ * armctl_path_pos_step or armctl_path_generate) with that status; out is
+ * then ignored (it is preset to NaN, so a step that returns 0 without
+ * writing fails with ARMCTL_ENONFINITE). Must not allocate if the path is
+ * used from a real-time loop (it is called while planning only). */
+typedef int (*armctl_path_step_fn)(void *user, double t, double out[3]);
 
 /* Plain data, filled by one of the armctl_path_pos_* constructors. */
 typedef struct armctl_path_pos_profile {
@@ -77,17 +103,24 @@ int armctl_path_pos_sin(armctl_path_pos_profile *p, const char *axes,
                         const double cycles[3], int n_sample_points);
 /* Half ellipse in `plane` ("xy", "yz", "xz", ...) with horizontal stretch b;
  * the bulge from the straight line is b*sqrt(2) in shape units, i.e.
- * b*sqrt(2/3)*distance once warped. */
+ * b*sqrt(2/3)*distance once warped. |b| <= ARMCTL_PATH_MAX_STRETCH, else ARMCTL_ERANGE. */
 int armctl_path_pos_ellipse(armctl_path_pos_profile *p, double horz_stretch,
                             const char *plane, int n_sample_points);
 /* Linear interpolation through m >= 2 points at strictly increasing times
- * covering [0, 1]; the arrays stay owned by the caller and must outlive p. */
+ * covering [0, 1]; |point coordinates| <= ARMCTL_PATH_MAX_SHAPE (else
+ * ARMCTL_ERANGE, "y"). The arrays are NOT copied: they stay owned by the
+ * caller, must outlive p and every planner initialised from it, and must
+ * not change while a planner may still generate from them (a change after
+ * construction bypasses the checks above; armctl.path_planners.FromPoints
+ * copies its inputs for that reason). */
 int armctl_path_pos_points(armctl_path_pos_profile *p, const double times[] /* m */,
                            const double points[] /* m x 3 */, int m, int n_sample_points);
-/* A user shape; its contract is checked here (step(0), step(1) within 1e-6). */
+/* A user shape; its contract is checked here (step(0), step(1) within 1e-6);
+ * a failing step's status is returned (err_arg "step"). */
 int armctl_path_pos_user(armctl_path_pos_profile *p, armctl_path_step_fn step,
                          void *user, int n_sample_points);
-/* Shape value at t in [0, 1]; ARMCTL_EINVAL outside, ARMCTL_ENONFINITE on NaN. */
+/* Shape value at t in [0, 1]; ARMCTL_EINVAL outside, ARMCTL_ENONFINITE on NaN,
+ * a user step's own failure status. */
 int armctl_path_pos_step(const armctl_path_pos_profile *p, double t, double out[3]);
 
 /* ---- velocity profiles (core/src/path_profiles.c) ----------------------- */
@@ -108,19 +141,25 @@ typedef struct armctl_path_vel_profile {
     double acceleration;  /* mean ramp acceleration (m/s^2, or rad/s^2) */
     double n_sigma;       /* Gaussian width (abr_control default 3) */
     double shape_mean;    /* integral of g over [0, 1]: 1/2 Linear, 0.41009 Gaussian(3) */
-    double g_h, g_eh, g_den, g_erf, g_k;  /* Gaussian constants: n^2/2, e^-h, 1 - e^-h,
-                                             erf(n/sqrt2), sqrt(pi/2)/n */
+    double g_h, g_eh, g_den, g_erfc, g_k; /* Gaussian constants: n^2/2, e^-h, 1 - e^-h,
+                                             erfc(n/sqrt2), sqrt(pi/2)/n */
     const char *err_arg;  /* after a failed constructor: name of the bad argument */
 } armctl_path_vel_profile;
 
-/* dt > 0, acceleration > 0 (else ARMCTL_EINVAL, err_arg names it); the
- * Gaussian's n_sigma must be in [1e-3, 30]. */
+/* dt > 0, acceleration > 0 (else ARMCTL_EINVAL, err_arg names it) and in
+ * [ARMCTL_PATH_MIN_ACCELERATION, ARMCTL_PATH_MAX_ACCELERATION] (else
+ * ARMCTL_ERANGE); the Gaussian's n_sigma must be in [ARMCTL_PATH_MIN_N_SIGMA,
+ * ARMCTL_PATH_MAX_N_SIGMA] = [1e-3, 30] (else ARMCTL_EINVAL), over all of
+ * which its shape integral is accurate (relative 1e-12) and non-negative. */
 int armctl_path_vel_linear(armctl_path_vel_profile *v, double dt, double acceleration);
 int armctl_path_vel_gaussian(armctl_path_vel_profile *v, double dt, double acceleration,
                              double n_sigma);
 /* Normalised shape g(tau), tau clamped to [0, 1]. */
 double armctl_path_vel_shape(const armctl_path_vel_profile *v, double tau);
-/* Integral of g over [0, tau], tau clamped to [0, 1] (closed form). */
+/* Integral of g over [0, tau], tau clamped to [0, 1]: closed form (erfc,
+ * not erf, so nothing cancels near tau = 0 for a wide Gaussian), Gauss-Legendre
+ * quadrature where the closed form would lose digits; never negative,
+ * non-decreasing to rounding. */
 double armctl_path_vel_shape_integral(const armctl_path_vel_profile *v, double tau);
 /* Duration |v1 - v0| / acceleration of the ramp (s). */
 double armctl_path_vel_ramp_time(const armctl_path_vel_profile *v, double v0, double v1);
@@ -157,10 +196,10 @@ enum { ARMCTL_PATH_ORIENT_NONE = 0, ARMCTL_PATH_ORIENT_EULER, ARMCTL_PATH_ORIENT
 typedef struct armctl_path_request {
     double start_position[3];     /* m */
     double target_position[3];    /* m */
-    double max_velocity;          /* > 0 (m/s; rad/s for a pure re-orientation) */
+    double max_velocity;          /* in (0, ARMCTL_PATH_MAX_SPEED] (m/s; rad/s for a pure re-orientation) */
     double start_velocity;        /* in [0, v_eff] */
     double target_velocity;       /* in [0, v_eff] */
-    double max_angular_velocity;  /* rad/s; 0 = no limit */
+    double max_angular_velocity;  /* rad/s in [0, ARMCTL_PATH_MAX_SPEED]; 0 = no limit */
     int orientation;              /* ARMCTL_PATH_ORIENT_*: how to read the next two */
     double start_orientation[4];  /* Euler (first 3, rad, planner's axes) or unit quat [w x y z] */
     double target_orientation[4];
@@ -205,15 +244,24 @@ void armctl_path_request_default(armctl_path_request *r);
  * so a bad request loses nothing); the status says why:
  * ARMCTL_ENONFINITE NaN/Inf, ARMCTL_EINVAL max_velocity <= 0, negative speed
  * or max_angular_velocity, non-unit quaternion, zero distance without
- * rotation; ARMCTL_ERANGE a start or target speed above v_eff (err_arg
+ * rotation; ARMCTL_ERANGE a position coordinate above ARMCTL_PATH_MAX_POSITION
+ * or a speed above ARMCTL_PATH_MAX_SPEED in magnitude, a shape value above
+ * ARMCTL_PATH_MAX_SHAPE ("pos_profile"), a start or target speed above v_eff (err_arg
  * "start_velocity" / "target_velocity", also when it is the angular limit
  * that lowered v_eff), a v_eff that underflows to 0 ("max_angular_velocity"),
  * or a path too short to change from the start to the target speed at the
  * profile's acceleration (or a denormal acceleration), ARMCTL_ESIZE a path
- * of more rows than an int counts (err_arg the limit that set v_eff). A user
- * step must be a pure function of t: one whose samples change between the
- * check and the write drops the plan (ARMCTL_EINVAL, "pos_profile"). */
+ * of more rows than an int counts (err_arg the limit that set v_eff); a
+ * failing user step's own status ("pos_profile"). A user step must be a pure
+ * function of t: one whose samples change between the check and the write
+ * (or that fails during the write) drops the plan (p->planned = 0,
+ * "pos_profile"; ARMCTL_EINVAL or the step's status). */
 int armctl_path_generate(armctl_path *p, const armctl_path_request *req);
+/* The number of rows armctl_path_generate(p, req) would plan, into *n_rows,
+ * without changing p (its table included): a caller that must allocate the
+ * rows checks the count first. Same statuses as armctl_path_generate (err_arg
+ * is set on p on failure, nothing else). */
+int armctl_path_plan_rows(armctl_path *p, const armctl_path_request *req, int *n_rows);
 /* Values in one row: 6 (pos, vel) or 12 (pos, vel, Euler angles, omega). */
 int armctl_path_row_len(const armctl_path *p);
 /* Number of rows of the planned path (0 before a plan). */

@@ -26,9 +26,25 @@ Differences from abr_control (all computed in core/src/path.c):
   * orientations are Euler angles under `axes` (3 values) or quaternions
     [w, x, y, z] (4 values);
   * time_to_converge is the time of the last row (abr_control: n_timesteps*dt);
-  * bad input raises ValueError naming the argument.
+  * bad input raises ValueError naming the argument; every accepted value is
+    bounded (core/include/armctl/path.h ARMCTL_PATH_MAX_*: positions 1e6 m,
+    speeds 1e4 m/s or rad/s, acceleration in [1e-6, 1e6], shapes 1e4), and
+    a value outside its bound raises ValueError "<name>: ARMCTL_ERANGE ...";
+  * the whole path is materialised (generate_path returns it), so a plan of
+    more than `max_rows` rows (default MAX_ROWS = 2_000_000, i.e. 2000 s at
+    dt = 1 ms, 192 MB at 12 columns) raises ValueError("path: ... rows")
+    before anything is allocated; pass PathPlanner(..., max_rows=N) for
+    longer plans, or stream from C (armctl_path_next / armctl_path_sample
+    allocate nothing). The planner keeps its previous plan on that error;
+  * a Callback position profile whose step raises makes the call that ran it
+    raise: ValueError("step: ...") for an Exception, KeyboardInterrupt and
+    SystemExit unchanged;
+  * next_at_n(n) refuses a negative n (abr_control's path[n] would return
+    row n from the end: n = -1 is the target, a jump for a counter that
+    went wrong).
 """
 import ctypes
+import operator
 import os
 
 import numpy as np
@@ -52,11 +68,27 @@ def _vec(x, name, n=(3,)):
 _num = _cpath.num
 
 
+MAX_ROWS = 2_000_000
+
+
+def _max_rows(n):
+    try:
+        n = operator.index(n)
+    except TypeError:
+        raise ValueError(f"max_rows: must be an integer, got {n!r}") from None
+    if n < 1:
+        raise ValueError(f"max_rows: must be >= 1, got {n}")
+    return n
+
+
 class PathPlanner:
-    """Velocity-limited path from a position profile and a velocity profile."""
+    """Velocity-limited path from a position profile and a velocity profile.
+
+    max_rows caps the rows of a plan (and of its velocity ramps), which are
+    all allocated: see the module docstring."""
 
     def __init__(self, pos_profile, vel_profile, axes="rxyz", verbose=False,
-                 angular_velocity="omega"):
+                 angular_velocity="omega", max_rows=MAX_ROWS):
         if not hasattr(pos_profile, "_c") or not hasattr(pos_profile, "n_sample_points"):
             raise ValueError(f"pos_profile: not an armctl position profile: {pos_profile!r}")
         if not hasattr(vel_profile, "_c") or not hasattr(vel_profile, "dt"):
@@ -66,6 +98,7 @@ class PathPlanner:
         # the C parses the code with its length, so "rxyz\0junk" is refused here
         # rather than read as "rxyz" by armctl_path_init's C string
         transformations._axes_id(axes)
+        self.max_rows = _max_rows(max_rows)
         L = _cpath.lib()
         self.pos_profile, self.vel_profile = pos_profile, vel_profile
         self.axes, self.verbose, self.angular_velocity = axes, verbose, angular_velocity
@@ -117,7 +150,18 @@ class PathPlanner:
         if self.angular_velocity == "euler_rates":
             req.flags = _cpath.const("ANGVEL_EULER_RATES")
         p = _cpath.addr(self._p)
+        # the row count first (a dry run: the running plan is untouched), so an
+        # oversized plan is refused before its rows are allocated
+        nrows = _cpath._I(0)
+        rc = L.armctl_path_plan_rows(p, req, ctypes.byref(nrows))
+        self.pos_profile.raise_pending()
+        _cpath.check(rc, L.armctl_path_err_arg(p), "start_position")
+        if nrows.value > self.max_rows:
+            raise ValueError(f"path: {nrows.value} rows (dt = {self.dt:g} s) is more than max_rows = "
+                             f"{self.max_rows}; pass PathPlanner(..., max_rows=...) or use a larger dt")
+        # (the ramps below have at most T_up/dt <= rows samples, so they fit too)
         rc = L.armctl_path_generate(p, req)
+        self.pos_profile.raise_pending()
         _cpath.check(rc, L.armctl_path_err_arg(p), "start_position")
 
         n, width = L.armctl_path_n_timesteps(p), L.armctl_path_row_len(p)
@@ -134,8 +178,8 @@ class PathPlanner:
         self.times = np.empty(n)   # row times: k*dt, the last one at time_to_converge
         _cpath.check(L.armctl_path_write_times(p, _cpath.dptr(self.times), n), None, "path")
         vc = self.chosen_max_velocity
-        self.starting_vel_profile = self.vel_profile.generate(req.start_velocity, vc)
-        self.ending_vel_profile = self.vel_profile.generate(vc, req.target_velocity)
+        self.starting_vel_profile = self.vel_profile.generate(req.start_velocity, vc, self.max_rows)
+        self.ending_vel_profile = self.vel_profile.generate(vc, req.target_velocity, self.max_rows)
         self.target_counter += 1
         self.n = 0
         L.armctl_path_reset(p)
@@ -161,9 +205,17 @@ class PathPlanner:
         return row
 
     def next_at_n(self, n):
-        """Row min(n, n_timesteps - 1), as abr_control."""
+        """Row min(n, n_timesteps - 1), as abr_control, for an integer n >= 0.
+        A negative n raises ValueError (abr_control returns row n from the
+        end, so -1 is the target: a jump to the end of the path)."""
         self._require_plan()
-        return self.path[min(int(n), self.n_timesteps - 1)].copy()
+        try:
+            k = operator.index(n)
+        except TypeError:
+            raise ValueError(f"n: must be an integer, got {n!r}") from None
+        if k < 0:
+            raise ValueError(f"n: must be >= 0, got {k}")
+        return self.path[min(k, self.n_timesteps - 1)].copy()
 
     def sample(self, t):
         """The path row at time t (s), for a loop whose dt differs from the planning dt."""

@@ -11,7 +11,8 @@ import ctypes
 from armctl import _ffi
 from armctl._ffi import CS as _CS, D as _D, I as _I, P as _P, S as _S, V as _V
 
-STEP_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_double, _P)
+# int step(void *user, double t, double out[3]): 0, or a negative status to fail
+STEP_FN = ctypes.CFUNCTYPE(_I, ctypes.c_void_p, ctypes.c_double, _P)
 
 
 class Request(ctypes.Structure):
@@ -54,6 +55,7 @@ _PROTOS = {
     "armctl_path_worksize": ([_V], _S),
     "armctl_path_init": ([_V, _V, _V, _CS, _V, _S], _I),
     "armctl_path_generate": ([_V, ctypes.POINTER(Request)], _I),
+    "armctl_path_plan_rows": ([_V, ctypes.POINTER(Request), ctypes.POINTER(_I)], _I),
     "armctl_path_row_len": ([_V], _I),
     "armctl_path_n_timesteps": ([_V], _I),
     "armctl_path_time_to_converge": ([_V], _D),

@@ -13,7 +13,16 @@ from . import _cpath
 
 
 class PosProf:
-    """Base: owns the C armctl_path_pos_profile block."""
+    """Base: owns the C armctl_path_pos_profile block.
+
+    A Callback's step may raise; the exception is kept here while the C call
+    that evaluated it unwinds (the trampoline returns a failure status) and
+    raised by raise_pending() once the call is back in Python: an ordinary
+    Exception as ValueError("step: ...") chained to it (the project's "bad
+    input names the argument"), KeyboardInterrupt, SystemExit and other
+    non-Exception BaseExceptions unchanged, so Ctrl-C and sys.exit() work."""
+
+    _pending = None
 
     def __init__(self, n_sample_points):
         try:
@@ -29,8 +38,18 @@ class PosProf:
         L = _cpath.lib()
         self._c = _cpath.block(L.armctl_path_pos_profile_sizeof())
 
+    def raise_pending(self):
+        """Re-raise (once) an exception a user step raised inside the last C call."""
+        exc, self._pending = self._pending, None
+        if exc is None:
+            return
+        if isinstance(exc, Exception):
+            raise ValueError(f"step: raised {type(exc).__name__}: {exc}") from exc
+        raise exc
+
     def _check(self, rc, default_arg):
         L = _cpath.lib()
+        self.raise_pending()
         _cpath.check(rc, L.armctl_path_pos_err_arg(_cpath.addr(self._c)), default_arg)
 
     def step(self, t):
@@ -40,6 +59,7 @@ class PosProf:
         out = np.empty((ts.size, 3))
         for i, ti in enumerate(ts.ravel()):
             rc = L.armctl_path_pos_step(_cpath.addr(self._c), float(ti), _cpath.dptr(out[i]))
+            self.raise_pending()
             _cpath.check(rc, None, "t")
         return out[0] if np.ndim(t) == 0 else out
 
@@ -93,12 +113,16 @@ class Ellipse(PosProf):
 
 
 class FromPoints(PosProf):
-    """Linear interpolation through points y (3 x N, or N x 3) at times x (N, covering [0, 1])."""
+    """Linear interpolation through points y (3 x N, or N x 3) at times x (N, covering [0, 1]).
+
+    x and y are copied: the C profile points into private, read-only copies
+    (self.x, self.y are read-only views of them), so changing the caller's
+    arrays afterwards changes nothing (abr_control keeps the caller's)."""
 
     def __init__(self, x, y, n_sample_points=1000):
         super().__init__(n_sample_points)
-        xs = np.ascontiguousarray(np.asarray(x, dtype=float).ravel())
-        ys = np.asarray(y, dtype=float)
+        xs = np.array(x, dtype=float).ravel()   # np.array copies: never the caller's memory
+        ys = np.array(y, dtype=float)
         if ys.ndim != 2 or 3 not in ys.shape:
             raise ValueError(f"y: need a 3 x N or N x 3 array, got shape {ys.shape}")
         if ys.shape[0] == 3 and ys.shape[1] != 3:
@@ -108,6 +132,8 @@ class FromPoints(PosProf):
         ys = np.ascontiguousarray(ys)
         if ys.shape[0] != xs.size:
             raise ValueError(f"x: {xs.size} times for {ys.shape[0]} points")
+        xs.setflags(write=False)
+        ys.setflags(write=False)
         self._x, self._y = xs, ys   # the C keeps pointers to these
         self.x, self.y = xs, ys.T
         self._check(_cpath.lib().armctl_path_pos_points(_cpath.addr(self._c), _cpath.dptr(xs),
@@ -125,13 +151,24 @@ class Callback(PosProf):
             raise ValueError(f"step: must be callable, got {step!r}")
         self._user_step = step
 
+        fail = _cpath._ffi.const("ARMCTL_EINVAL")
+
         def trampoline(user, t, out):
+            # Nothing may escape into ctypes (it would print and return 0 with
+            # out unwritten): every exception, KeyboardInterrupt and
+            # SystemExit included, is kept for raise_pending and the C is
+            # told the step failed.
             try:
+                if self._pending is not None:
+                    return fail   # (C stops at the first failure; belt and braces)
                 v = np.asarray(step(t), dtype=float).ravel()
-                vals = (v[0], v[1], v[2]) if v.size == 3 else (np.nan,) * 3
-            except Exception:   # an exception cannot cross the C boundary
-                vals = (np.nan,) * 3
-            out[0], out[1], out[2] = vals
+                if v.size != 3:
+                    raise ValueError(f"must return 3 values, got {v.size} at t={t!r}")
+                out[0], out[1], out[2] = v[0], v[1], v[2]
+                return 0
+            except BaseException as e:   # noqa: B036 - re-raised by raise_pending
+                self._pending = e
+                return fail
 
         self._cb = _cpath.STEP_FN(trampoline)   # kept alive with the profile
         self._check(_cpath.lib().armctl_path_pos_user(_cpath.addr(self._c), self._cb, None,

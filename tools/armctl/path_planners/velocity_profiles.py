@@ -21,14 +21,28 @@ class VelProf:
     def _check(self, rc, default_arg):
         _cpath.check(rc, _cpath.lib().armctl_path_vel_err_arg(_cpath.addr(self._c)), default_arg)
 
-    def generate(self, start_velocity, target_velocity):
-        """abr_control's discrete ramp: int(T/dt) speeds from start to target velocity
-        (empty when they are equal; a falling ramp is the mirror of a rising one)."""
+    def generate_rows(self, start_velocity, target_velocity):
+        """The number of samples generate() would return (nothing allocated)."""
         L = _cpath.lib()
         v0, v1 = _num(start_velocity, "start_velocity"), _num(target_velocity, "target_velocity")
         n = _cpath._I(0)
         rc = L.armctl_path_vel_ramp(_cpath.addr(self._c), v0, v1, None, 0, n)
         _cpath.check(rc, None, "start_velocity" if (v0 < 0 or not np.isfinite(v0)) else "target_velocity")
+        return n.value
+
+    def generate(self, start_velocity, target_velocity, max_rows=None):
+        """abr_control's discrete ramp: int(T/dt) speeds from start to target velocity
+        (empty when they are equal; a falling ramp is the mirror of a rising one).
+        More than max_rows samples (default armctl.path_planners.MAX_ROWS) raises
+        ValueError before anything is allocated."""
+        from . import MAX_ROWS
+        L = _cpath.lib()
+        v0, v1 = _num(start_velocity, "start_velocity"), _num(target_velocity, "target_velocity")
+        n = _cpath._I(self.generate_rows(v0, v1))
+        cap = MAX_ROWS if max_rows is None else max_rows
+        if n.value > cap:
+            raise ValueError(f"path: the ramp {v0:g} -> {v1:g} at dt = {self.dt:g} s has {n.value} "
+                             f"samples, more than max_rows = {cap}")
         out = np.empty(n.value)
         rc = L.armctl_path_vel_ramp(_cpath.addr(self._c), v0, v1, _cpath.dptr(out), out.size, n)
         _cpath.check(rc, None, "target_velocity")
