@@ -8,6 +8,10 @@
 #   make demo         run the main demo
 #   make bench        run the benchmarks (prints `bench: NAME median_us=...` lines)
 #   make deps         install missing Debian packages and the .venv
+#   make sanitize     every unit test and a pytest subset under ASan+UBSan, in
+#                     a separate tree $(BUILD)-san (tests/sanitize/module.mk)
+#   make fuzz         every libFuzzer target for FUZZ_SECONDS (default 60) s each,
+#                     in $(BUILD)-fuzz (tests/fuzz/module.mk)
 #   make clean        remove the build tree
 #
 # Every source folder that builds something has a `module.mk` that builds
@@ -66,10 +70,10 @@ BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
-.PHONY: all test demo bench deps clean _all _test _demo _bench
+.PHONY: all test demo bench deps clean sanitize fuzz _all _test _demo _bench
 .DEFAULT_GOAL := all
 
-all test demo bench:
+all test demo bench sanitize fuzz:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory _$@
 
@@ -77,7 +81,7 @@ deps:
 	@tools/deps/install.sh
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(BUILD)-san $(BUILD)-fuzz
 
 # ---- fragments ------------------------------------------------------------
 .SECONDEXPANSION:
