@@ -14,7 +14,13 @@ built like this:
   ($ARMCTL_CACHE or ~/.cache/armctl/arms, entry <key>-<name>, key = sha256
   of model file + generator sources). It is built in a private temporary directory and moved
   into place with an atomic rename, so concurrent loads are safe (the loser
-  of the race uses the winner's copy).
+  of the race uses the winner's copy);
+- a cache entry is trusted only if its folder, library and checksum file
+  are the current user's, are no symlinks and are not writable by group or
+  others, the library is an ELF file whose sha256 is the one written with
+  it, and, once loaded, its descriptor's name and source_hash are the
+  entry's (issue 16). Anything else (a planted, foreign, truncated or
+  half-deleted entry) is rebuilt and atomically replaces it.
 
 Frame names: body frames by body name (MuJoCo xpos/xmat), "<body>:com" for
 the centre-of-mass / principal-axis frame (xipos/ximat), "<joint>:anchor"
@@ -30,6 +36,7 @@ import hashlib
 import os
 import pathlib
 import shutil
+import stat
 import sys
 import tempfile
 
@@ -149,21 +156,110 @@ def _locate(path, name, ee, build_first):
     # different names (so different C prefixes) must not share one entry.
     final = root / ("%s-%s" % (key, name))
     so = final / ("lib%s.so" % name)
-    if not so.exists():
-        root.mkdir(parents=True, exist_ok=True)
-        tmp = pathlib.Path(tempfile.mkdtemp(prefix=".tmp-" + name + "-", dir=root))
-        os.chmod(tmp, 0o755)
+    wrong_arm = False
+    if _entry_trusted(final, so):
+        lib = ctypes.CDLL(str(so))
+        if _descriptor_matches(lib, name, key):
+            return lib, key
+        wrong_arm = True
+    return _build_entry(cb, path, name, ee, key, root, final, wrong_arm), key
+
+
+# ---- cache trust (issue 16 defects 1 and 2) ---------------------------------
+
+def _private(p):
+    """p (lstat) is the current user's, no symlink, not writable by group or others."""
+    st = os.lstat(p)
+    return (not stat.S_ISLNK(st.st_mode) and st.st_uid == os.getuid()
+            and not st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
+
+
+def _checksum_file(so):
+    return so.with_name(so.name + ".sha256")
+
+
+def _entry_trusted(entry, so):
+    """Whether cache entry `entry` may be loaded at all (before dlopen, which is
+    where a planted library runs and a truncated one dies with SIGBUS)."""
+    try:
+        if not all(_private(p) for p in (entry, so, _checksum_file(so))):
+            return False
+        data = so.read_bytes()
+        return data[:4] == b"\x7fELF" and \
+            hashlib.sha256(data).hexdigest() == _checksum_file(so).read_text().strip()
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def _descriptor_matches(lib, name, key):
+    """The loaded library is the entry's arm: descriptor NAME_model with this
+    name and source_hash (the key). (The descriptor's layout is checked
+    against the C by _check_mirrors; model.h has no ABI version field yet.)"""
+    _check_mirrors()
+    try:
+        d = _Model.in_dll(lib, name + "_model")
+    except ValueError:
+        return False
+    return d.name == name.encode() and d.source_hash == key.encode()
+
+
+def _build_entry(cb, path, name, ee, key, root, final, wrong_arm=False):
+    """Generate the arm into a private folder, write its checksum, move the
+    folder into place as `final`, replacing an untrusted or broken entry
+    atomically (the old one is renamed aside first; wrong_arm: `final` is
+    trusted but holds another arm), then load it and check its descriptor.
+    Returns the loaded library (the cached one, or the private copy when the
+    bad entry cannot be replaced)."""
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix=".tmp-" + name + "-", dir=root))
+    os.chmod(tmp, 0o755)
+    so_name = "lib%s.so" % name
+    try:
+        cb.generate(path, name, tmp, ee=ee, shared=True, progress=False, key=key)
+        so = tmp / so_name
+        _checksum_file(so).write_text(hashlib.sha256(so.read_bytes()).hexdigest() + "\n")
+        os.chmod(so, 0o755)   # whatever the umask: _entry_trusted wants them private
+        os.chmod(_checksum_file(so), 0o644)
+        lib = None
+        if wrong_arm:
+            # this process has dlopen()ed the bad library under final's path, and
+            # dlopen would hand that back for the path: load from the private one
+            lib = ctypes.CDLL(str(so))
+        use = final / so_name
         try:
-            cb.generate(path, name, tmp, ee=ee, shared=True, progress=False, key=key)
-            try:
-                os.rename(tmp, final)
-            except OSError:
-                if not so.exists():
-                    raise
-        finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
-    return ctypes.CDLL(str(so)), key
+            os.rename(tmp, final)
+        except OSError:
+            # a trusted entry there now is a concurrent winner's copy, unless it is the bad one
+            if wrong_arm or not _entry_trusted(final, use):
+                if not _replace_entry(tmp, final):
+                    use = so   # not replaceable: this process uses its private copy
+        if lib is None:
+            lib = ctypes.CDLL(str(use))
+        if not _descriptor_matches(lib, name, key):
+            raise RuntimeError("armctl.arms: the library built for %s does not carry its name %s "
+                               "and key %s" % (path, name, key))
+        return lib
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _replace_entry(tmp, final):
+    """Move the bad entry `final` aside and `tmp` into its place (each step a
+    rename, so the entry name never shows a half-written folder). False if
+    that is not possible (say a sticky cache root and a foreign entry): the
+    arm is then used uncached."""
+    aside = final.with_name(".bad-%s-%d-%s" % (final.name, os.getpid(), os.urandom(4).hex()))
+    try:
+        os.rename(final, aside)
+    except OSError:
+        return False
+    try:
+        os.rename(tmp, final)
+    except OSError:
+        pass   # another process put its own new copy there first
+    shutil.rmtree(aside, ignore_errors=True)
+    return True
 
 
 def load(name_or_path, ee="EE"):
