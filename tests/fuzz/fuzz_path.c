@@ -140,10 +140,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!p.pure_rot && sqrt(row[3] * row[3] + row[4] * row[4] + row[5] * row[5]) > vlim)
             die("row %d: speed above max_velocity %g", k, r.max_velocity);
     }
-    if ((rc = armctl_path_sample(&p, 1e300, row)))
-        die("last row: %s", armctl_strerror(rc));
-    for (int i = 0; i < 3; i++)
-        if (row[i] != p.target[i])
-            die("last row misses the target: %.17g vs %.17g", row[i], p.target[i]);
+    /* the last streamed row, and the row at any t past the end (INFINITY: a
+     * finite "late" time can still be inside a plan of tiny speed and huge dt) */
+    for (int pass = n <= STREAM_MAX ? 0 : 1; pass < 2; pass++) {
+        if (pass == 1 && (rc = armctl_path_sample(&p, INFINITY, row)))
+            die("last row: %s", armctl_strerror(rc));
+        for (int i = 0; i < 3; i++)
+            if (row[i] != p.target[i])
+                die("%s misses the target: %.17g vs %.17g", pass ? "sample(inf)" : "last row",
+                    row[i], p.target[i]);
+    }
     return 0;
 }
