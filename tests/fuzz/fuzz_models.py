@@ -24,7 +24,10 @@ import atheris
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
 
-with atheris.instrument_imports():
+# coverage of the readers: codegen and the pure-Python parsers it uses (numpy costs
+# seconds of start-up to instrument and decides nothing the readers do)
+import numpy  # noqa: E402,F401  (imported uninstrumented first)
+with atheris.instrument_imports(include=["codegen", "xml.etree", "tomllib"]):
     from codegen import dh, mjcf, urdf
     from codegen.sources import ModelError
 
