@@ -29,5 +29,7 @@ _sanitize:
 	  CFLAGS="$(USER_CFLAGS) $(SAN_CFLAGS)" LDFLAGS="$(LDFLAGS) $(SAN_LDFLAGS)" _sanitize-run
 
 # Runs in the sanitizer tree (BUILD is $(SAN_BUILD) there).
-_sanitize-run: $$(UNIT_TESTS) $$(PYTEST_DEPS)
+# (test_stack is not even built: its prerequisites are every arm's stack report,
+# a second instrumented compile of every arm for nothing)
+_sanitize-run: $$(filter-out $$(SAN_UNIT_SKIP),$$(UNIT_TESTS)) $$(PYTEST_DEPS)
 	@CC="$(CC)" tests/sanitize/run $(filter-out $(SAN_UNIT_SKIP),$(UNIT_TESTS)) -- $(SAN_PYTESTS)
