@@ -10,6 +10,10 @@
 #   make embedded     cross-build for a Cortex-M7 and report its stack (ARM=NAME; tools/embedded)
 #   make install      static library, headers, arms, armctl.pc into PREFIX (default /usr/local)
 #   make deps         install missing Debian packages and the .venv
+#   make sanitize     every unit test and a pytest subset under ASan+UBSan, in
+#                     a separate tree $(BUILD)-san (tests/sanitize/module.mk)
+#   make fuzz         every libFuzzer target for FUZZ_SECONDS (default 60) s each,
+#                     in $(BUILD)-fuzz (tests/fuzz/module.mk)
 #   make clean        remove the build tree
 #
 # Every source folder that builds something has a `module.mk` that builds
@@ -69,10 +73,10 @@ BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
-.PHONY: all test demo bench embedded install deps clean _all _test _demo _bench
+.PHONY: all test demo bench embedded install sanitize fuzz deps clean _all _test _demo _bench
 .DEFAULT_GOAL := all
 
-all test demo bench embedded install:
+all test demo bench embedded install sanitize fuzz:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory _$@
 
@@ -80,7 +84,7 @@ deps:
 	@tools/deps/install.sh
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(BUILD)-san $(BUILD)-fuzz
 
 # ---- fragments ------------------------------------------------------------
 .SECONDEXPANSION:

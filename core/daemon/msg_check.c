@@ -185,6 +185,11 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
     if (!armctl_la_all_finite(m->target_position, 3) ||
         (!m->start_from_current && !armctl_la_all_finite(m->start_position, 3)))
         return reject(reason, ARMCTL_MSG_NONFINITE);
+    /* the planner's bounds (path.h), so no intermediate of a plan can overflow */
+    for (int i = 0; i < 3; i++)
+        if (fabs(m->target_position[i]) > ARMCTL_PATH_MAX_POSITION ||
+            (!m->start_from_current && fabs(m->start_position[i]) > ARMCTL_PATH_MAX_POSITION))
+            return reject(reason, ARMCTL_MSG_RANGE);
 
     /* speeds; max_angular_velocity only with an orientation (else unused).
      * Whether the end speeds fit under the cruise limit it sets depends on
@@ -197,6 +202,8 @@ int armctl_msg_check_path_request(const armlcm_path_request_t *m, int nframes, i
         if (!(m->max_velocity > 0) || m->start_velocity < 0 || m->target_velocity < 0 ||
             m->start_velocity > m->max_velocity || m->target_velocity > m->max_velocity ||
             (angv && m->max_angular_velocity < 0))
+            return reject(reason, ARMCTL_MSG_RANGE);
+        if (m->max_velocity > ARMCTL_PATH_MAX_SPEED || (angv && m->max_angular_velocity > ARMCTL_PATH_MAX_SPEED))
             return reject(reason, ARMCTL_MSG_RANGE);
     }
 

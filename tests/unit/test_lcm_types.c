@@ -17,6 +17,7 @@
 #include "alloc_count.h"
 #include "lcm_fill.h"
 #include "msg_check.h"
+#include "armctl/path.h"
 #include "msg_decode.h"
 #include "armlcm_arm_info_t.h"
 
@@ -631,6 +632,29 @@ static void test_check_path_request_profiles(void **state)
     assert_int_equal(alloc_count(), 0);
 }
 
+/* The planner's bounds (path.h ARMCTL_PATH_MAX_*) hold at the message check,
+ * so an accepted PATH always plans (issue 16: 1e308 limits overflowed). */
+static void test_check_path_request_bounds(void **state)
+{
+    armlcm_path_request_t p = good_path();
+    (void)state;
+    p.target_position[1] = ARMCTL_PATH_MAX_POSITION;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.target_position[1] = -2 * ARMCTL_PATH_MAX_POSITION;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p = good_path();
+    p.start_from_current = 0;
+    p.start_position[2] = 1e308;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+    p.start_from_current = 1;                     /* then start_position is unused */
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p = good_path();
+    p.max_velocity = ARMCTL_PATH_MAX_SPEED;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_OK, ARMCTL_MSG_OK);
+    p.max_velocity = 1e308;
+    CHECK(armctl_msg_check_path_request(&p, 0, reason), ARMCTL_ERANGE, ARMCTL_MSG_RANGE);
+}
+
 static void test_check_path_request(void **state)
 {
     armlcm_path_request_t p = good_path();
@@ -1093,6 +1117,7 @@ int main(void)
         cmocka_unit_test(test_check_command),
         cmocka_unit_test(test_check_target),
         cmocka_unit_test(test_check_path_request),
+        cmocka_unit_test(test_check_path_request_bounds),
         cmocka_unit_test(test_check_path_request_profiles),
         cmocka_unit_test(test_check_gains),
         cmocka_unit_test(test_check_control),
