@@ -180,6 +180,7 @@ int ksim_fw_handle(ksim_fw *f, const RS485_Message *in, const ksim_meas *m, int6
     case KSIM_TORQUE_FEEDFORWARD:
     case KSIM_TORQUE_PARAMS_1:
     case KSIM_TORQUE_PARAMS_2:
+        j->valid_us = -1;       /* the validation must follow the configuration */
         if (c == KSIM_TORQUE_SAFETY) {
             j->max_torque = in->u.DataFloat[0];
             j->cfg |= KSIM_CFG_SAFETY;

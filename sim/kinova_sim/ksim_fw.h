@@ -9,8 +9,8 @@
  *    the bias torque (an ideal firmware: a held pose does not sag);
  *  - torque mode only after the init sequence: feed-forward (0x0213),
  *    parameters 1 and 2 (0x0214/5), limits (0x0212) and torque safety
- *    (0x0208) received since the last entry into position mode, then a
- *    0x0200 validation packet in the last 100 ms whose torque matches the
+ *    (0x0208) received since the last entry into position mode, then (after
+ *    them) a 0x0200 validation packet in the last 100 ms whose torque matches the
  *    measured torque within the switch threshold (0x0215 word 0, N.m);
  *    otherwise the switch (0x0203, 1) is refused (reply 0);
  *  - in torque mode the 0x0200 torque is applied, clamped to the 0x0208
