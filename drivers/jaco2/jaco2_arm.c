@@ -36,13 +36,13 @@ static void handle_errors(j2_arm *a, const j2_replies *r)
 static void take_joints(j2_arm *a, const j2_replies *r)
 {
     for (int i = 0; i < J2_NJOINTS; i++)
-        if (r->joint[i].got) {
+        if (r->joint[i].feedback) {   /* switch replies and acks carry no measurement */
             a->pos_deg[i] = r->joint[i].pos_deg;
             a->vel_deg_s[i] = r->joint[i].vel_deg_s;
             a->torque_wire[i] = r->joint[i].torque_wire;
         }
     for (int k = 0; k < J2_NFINGERS; k++)
-        if (r->finger[k].got) {
+        if (r->finger[k].feedback) {
             a->finger_deg[k] = r->finger[k].pos_deg;
             a->have_fingers = 1;
         }

@@ -96,6 +96,8 @@
 #define J2_PERIOD_US 2000           /* bus cycle (500 Hz: the reference's 2.7 ms loops, faster) */
 #define J2_WATCHDOG_MS 50           /* no valid COMMAND -> position mode (arm's own: 200 ms) */
 #define J2_ACTUATOR_TIMEOUT_MS 200  /* the actuators' fallback to position mode */
+#define J2_STALL_ASSUME_FALLBACK_US 150000   /* torque packets this far apart (a stalled bus):
+                                                assume the actuators fell back, re-init */
 #define J2_MAX_READ 18              /* messages read per exchange (3 per joint) */
 #define J2_INIT_TRIES 10            /* tries of each init step before it fails */
 #define J2_CONNECT_TRIES 50         /* tries of the first position read */

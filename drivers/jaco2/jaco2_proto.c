@@ -200,9 +200,12 @@ static void take(j2_joint_reply *r, const j2_msg *m, j2_replies *out)
     }
     r->got = 1;
     r->word0 = j2_get_u(m, 0);
-    r->pos_deg = j2_get_f(m, 1);
-    r->vel_deg_s = j2_get_f(m, 2);
-    r->torque_wire = j2_get_f(m, 3);
+    if (is_feedback(j2_command(m))) {
+        r->feedback = 1;
+        r->pos_deg = j2_get_f(m, 1);
+        r->vel_deg_s = j2_get_f(m, 2);
+        r->torque_wire = j2_get_f(m, 3);
+    }
 }
 
 void j2_sort_replies(const j2_msg *in, int n, unsigned awaited, unsigned finger_awaited,

@@ -62,6 +62,7 @@ void j2_clamp_torque(const double tau[J2_NJOINTS], float out[J2_NJOINTS], int *n
 /* ---- replies of one exchange ---- */
 typedef struct j2_joint_reply {
     int got;              /* a valid reply of the awaited code arrived */
+    int feedback;         /* it is a feedback reply (0x0002, 0x0011, 0x0015): the next three are set */
     float pos_deg, vel_deg_s, torque_wire;   /* words 1, 2, 3 of it */
     uint32_t word0;       /* word 0 (switch replies: the mode; acks: the code) */
 } j2_joint_reply;

@@ -79,6 +79,8 @@ typedef struct drv {
     int64_t next_init_us;
     int incomplete_run;               /* consecutive cycles without all six replies */
     int64_t bus_faults;
+    int64_t last_torque_us;           /* when the newest torque packets were written (0: none) */
+    int64_t stall_fallbacks;
     int64_t state_published;
     char last_err[400];
     unsigned char buf[BUFSZ];
@@ -536,7 +538,22 @@ static int run(drv *d)
                 cause = ARMLCM_DRIVER_STATUS_T_CAUSE_NONE;
             }
         }
+        /* The actuators leave torque mode by themselves after 200 ms without a
+         * torque packet (and say nothing): after a stalled exchange as long
+         * as that, assume they did, hold, and re-enter through the init. */
+        if (want_torque && d->arm.torque_mode && d->last_torque_us > 0 &&
+            now - d->last_torque_us >= J2_STALL_ASSUME_FALLBACK_US) {
+            d->stall_fallbacks++;
+            hold_here(d);
+            want_torque = 0;
+            mode = ARMLCM_DRIVER_STATUS_T_MODE_POSITION;
+            cause = ARMLCM_DRIVER_STATUS_T_CAUSE_NONE;
+        }
         set_mode(d, mode, cause, now);
+        if (want_torque)
+            d->last_torque_us = j2_now_us();
+        else
+            d->last_torque_us = 0;
         if (run_cycle(d, want_torque, g->newest.tau) != J2_OK) {
             snprintf(d->last_err, sizeof d->last_err, "the bus failed: RS485_Write/Read did not return 1");
             return J2_EIO;
@@ -561,14 +578,14 @@ static void write_stats(const drv *d, FILE *f)
             "\"replies_invalid\": %lld, \"replies_late\": %lld, \"replies_other\": %lld, "
             "\"error_reports\": %lld, \"errors_cleared\": %lld, \"api_errors\": %lld, \"slow_writes\": %lld, "
             "\"torque_inits\": %lld, \"torque_init_failures\": %lld, \"position_switches\": %lld, "
-            "\"torques_clamped\": %lld, \"bus_faults\": %lld, \"watchdog_trips\": %lld, \"errors\": [",
+            "\"torques_clamped\": %lld, \"bus_faults\": %lld, \"stall_fallbacks\": %lld, \"watchdog_trips\": %lld, \"errors\": [",
             (long long)b->exchanges, (long long)a->cycles, (long long)a->cycles_incomplete,
             (long long)d->state_published, (long long)b->missing, (long long)b->duplicate,
             (long long)b->unknown_addr, (long long)b->invalid, (long long)b->late, (long long)b->other,
             (long long)b->error_reports, (long long)a->clears_sent, (long long)b->api_errors,
             (long long)b->slow, (long long)a->torque_inits, (long long)a->torque_init_failures,
             (long long)a->position_switches, (long long)a->torques_clamped, (long long)d->bus_faults,
-            (long long)d->trips);
+            (long long)d->stall_fallbacks, (long long)d->trips);
     {
         int64_t from = a->nerr > J2_ERR_RING ? a->nerr - J2_ERR_RING : 0;
         static const char *const names[J2_NERR_NAMES] = J2_ERROR_NAMES;

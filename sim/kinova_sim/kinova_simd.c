@@ -60,6 +60,7 @@ typedef struct faults {
     int64_t stall_ms, stall_at_ms;   /* stall_ms 0: none */
     int64_t dead_at_ms;        /* -1 none */
     int sign;
+    unsigned mute;             /* bit i: joint i never answers */
     int stall_done, err_done;
 } faults;
 
@@ -119,8 +120,10 @@ static void usage(FILE *o)
         "                         sent twice, a random byte flipped, from address 0x1f)\n"
         "                         error=J@MS   actuator J reports error 1 (temperature) at MS\n"
         "                         stall=D@MS   the first write at or after MS is accepted D ms late\n"
-        "                         dead=MS      no reply at all from MS on (a dead bus)\n"
+        "                         dead=MS      from MS on the actuators hear nothing and answer\n"
+        "                                      nothing (a dead RS-485 bus behind a live USB link)\n"
         "                         sign         the torque sensor reports +torque (wrong sign)\n"
+        "                         mute=J       joint J never answers\n"
         "  --seed N             fault random seed (default 1)\n"
         "  --duration S         exit after S s\n"
         "  --exit-with-parent   exit when the parent process dies (test launchers)\n"
@@ -161,6 +164,13 @@ static int parse_fault(faults *f, const char *s)
             return -1;
         f->stall_at_ms = strtoll(e + 1, &e, 10);
         return *e ? -1 : 0;
+    }
+    if (!strncmp(s, "mute=", 5)) {
+        long j = strtol(s + 5, &e, 10);
+        if (*e || j < 0 || j >= KSIM_NJ)
+            return -1;
+        f->mute |= 1u << j;
+        return 0;
     }
     if (!strncmp(s, "dead=", 5)) {
         f->dead_at_ms = strtoll(s + 5, &e, 10);
@@ -220,6 +230,8 @@ static void schedule(simd *s, const RS485_Message *m, int64_t now, int64_t t_wri
     RS485_Message r = *m;
     int64_t t = since_activate_ms(s, now);
     if (s->f.dead_at_ms >= 0 && t >= s->f.dead_at_ms)
+        return;
+    if (m->SourceAddress >= 0x10 && m->SourceAddress < 0x10 + KSIM_NJ && (s->f.mute >> (m->SourceAddress - 0x10) & 1u))
         return;
     if (s->f.drop > 0 && urand(s) < s->f.drop) {
         s->dropped++;
@@ -292,6 +304,11 @@ static void on_client_packet(simd *s, const ksim_pkt *p, int64_t now)
         return;
     {
         int64_t due = now, t = since_activate_ms(s, now);
+        if (s->f.dead_at_ms >= 0 && t >= s->f.dead_at_ms) {
+            /* a dead bus: the USB side accepts the packets, no actuator hears them */
+            send_pkt(s, KSIM_PKT_ACK, p->n, NULL);
+            return;
+        }
         if (s->f.stall_ms > 0 && !s->f.stall_done && t >= s->f.stall_at_ms) {
             s->f.stall_done = 1;
             due = now + s->f.stall_ms * 1000;

@@ -269,6 +269,16 @@ static void test_sort_replies(void **st)
     assert_true(r.joint[4].pos_deg == -11.5f);
     /* joint 0 measured -2.25 on the wire: +2.25 N.m in state_t's sign */
     assert_true(j2_tau_from_wire(r.joint[0].torque_wire) == 2.25);
+    assert_true(r.joint[0].feedback);
+    /* a switch reply is awaited and taken, but carries no measurement */
+    {
+        static const row sw = { 0x04, 0x02, 0x12, 0x00, 0x01,0x01,0,0, 0x00,0x00,0x34,0x43, 0,0,0,0, 0,0,0,0 };
+        j2_msg one;
+        put(&one, sw);
+        j2_sort_replies(&one, 1, 0x0204, 0, 0x4u, &r);
+        assert_true(r.joint[2].got && !r.joint[2].feedback && r.joint[2].word0 == 257);
+        assert_int_equal(r.missing, 0);
+    }
     /* joints not asked are not missing; fingers asked are */
     j2_sort_replies(in, 1, 0x15, 0x11, 0x1u | J2_ASK_FINGERS, &r);
     assert_int_equal(r.missing, 3);
