@@ -676,7 +676,10 @@ int main(int argc, char **argv)
         status = rc == J2_EIO ? 1 : 3;
     }
 
-    /* shutdown (and every failure): position mode at the current pose, a final STATE, close */
+    /* shutdown (and every failure): position mode at the current pose, a final
+     * STATE, close. Not interruptible: the signal that brought us here must
+     * not cut the switch short. */
+    d.arm.stop = NULL;
     hold_here(&d);
     d.cause = ARMLCM_DRIVER_STATUS_T_CAUSE_SHUTDOWN;
     d.mode = ARMLCM_DRIVER_STATUS_T_MODE_SAFE;

@@ -596,8 +596,10 @@ int main(int argc, char **argv)
                 next = now + DT_US;   /* a long stall: no burst of catch-up steps */
         }
     }
-    if (s.log)
+    if (s.log) {
+        fprintf(s.log, "# end\n");   /* readers wait for it: the log is complete */
         fclose(s.log);
+    }
     close(s.lfd);
     unlink(sock);
     if (s.cfd >= 0)

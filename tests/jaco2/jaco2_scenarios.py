@@ -170,6 +170,7 @@ class Rig:
                 self.sim.wait()
 
     def log_lines(self):
+        """The arm's log, once it is complete (the process has exited: call close() first)."""
         steps, events = [], []
         for line in pathlib.Path(self.log).read_text().splitlines():
             w = line.split()
@@ -272,6 +273,12 @@ def sc_faults(ck):
         _, events = rig.log_lines()
         ck("arm_error_cleared", any(e[2] == "error_cleared" and e[1] == 2 for e in events),
            [e for e in events if "error" in e[2]])
+        # SIGTERM: jaco2d itself switched every joint to position mode right after
+        # its last torque packet (the arm did not have to time out)
+        last = [e for e in events if e[2] == "position_mode"][-6:]
+        ck("sigterm_position_mode", sorted(e[1] for e in last) == list(range(6)) and
+           all(e[0] - e[5] < 20000 for e in last) and not any(e[2] == "torque_timeout" for e in events),
+           last)
         return {"rate": r, "stats": st}
     finally:
         rig.close()

@@ -11,6 +11,7 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+import time
 
 import pytest
 
@@ -60,11 +61,17 @@ def test_conformance_on_simulated_arm():
         # init on the first TORQUE commands, left for position mode on HOLD,
         # entered again through the init, left on the watchdog, entered again,
         # left on SIGTERM; the conformance torques applied as sent
+        # the arm process exits with jaco2d (SIGTERM from --exit-with-parent): wait for its last line
+        for _ in range(250):
+            if pathlib.Path(log).read_text().endswith("# end\n"):
+                break
+            time.sleep(0.02)
         lines = pathlib.Path(log).read_text().splitlines()
+        assert lines[-1] == "# end"
         ev = [l.split() for l in lines if l.startswith("E ")]
         entries = [int(e[2]) for e in ev if e[3] == "torque_mode"]
         exits = [int(e[2]) for e in ev if e[3] == "position_mode"]
-        assert sorted(entries) == sorted(list(range(6)) * 3), ev
+        assert sorted(entries) == sorted(list(range(6)) * 3), [e[1:4] for e in ev]
         assert sorted(exits) == sorted(list(range(6)) * 3), ev   # HOLD, watchdog, SIGTERM
         tau_b = [0.25 * (i + 1) for i in range(6)]
         steps = [l.split() for l in lines if l.startswith("S ")]
