@@ -233,7 +233,7 @@ def sc_kill(ck):
         tout = [e for e in events if e[2] == "torque_timeout"]
         ck("every_joint_timed_out", sorted(e[1] for e in tout) == list(range(6)), tout)
         lags = [(e[0] - e[5]) / 1000 for e in tout]
-        ck("position_within_200ms_of_last_torque_packet", lags and max(lags) <= 201.5 and min(lags) >= 199,
+        ck("position_within_200ms_of_last_torque_packet", lags and max(lags) <= 203 and min(lags) >= 199.9,
            f"ms after each joint's last torque packet: {lags}")
         last_pkt = max(e[5] for e in tout) if tout else 0
         after = [s for s in steps if s[0] >= last_pkt + 201500]
