@@ -6,15 +6,37 @@ state: every temporary is a `const double` local. Constants are printed with
 %.17g. Each function computes only the temporaries its outputs need; T/J/dJ
 dispatch on the frame id with one `if (frame == k)` block per frame.
 """
+import collections
 import math
+import re
 import sys
 import textwrap
 import time
 
-import symengine as se
+from . import ctemplate
+from . import symbolic as sym
 
 
 VERSION = "armctl-codegen 1.0"
+
+
+# Printed as is by ctext(); everything else becomes an octal escape.
+_CTEXT_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 _.,:;=+-()[]<>#%&'!~@^|{}$")
+
+
+def ctext(s):
+    """`s` as text that is safe both inside a C comment and inside a C string literal,
+    and that a string literal decodes back to s's UTF-8 bytes: every byte outside a
+    small safe set becomes a three-digit octal escape. So no `*/`, `/*`, quote,
+    backslash-newline, trigraph (`??/`) or newline can survive. Every model-derived
+    string that reaches C (names, the model path, notes) goes through here; names are
+    already limited by codegen/errors.py's NAME_RULE, so this is the second line."""
+    return "".join(chr(b) if chr(b) in _CTEXT_SAFE else "\\%03o" % b for b in str(s).encode("utf-8"))
+
+
+def cstr(s):
+    """A C string literal holding `s` (see ctext)."""
+    return '"' + ctext(s) + '"'
 
 
 def fnum(v):
@@ -49,26 +71,12 @@ class Printer:
             return fnum(v) if v >= 0 else "(" + fnum(v) + ")"
         if e.is_Symbol:
             return self.sym(e)
-        if isinstance(e, se.Add):
-            terms = sorted((self.term(a) for a in e.args), key=lambda t: (t[0] is None, t[1]))
-            out = ""
-            for i, (neg, body) in enumerate(terms):
-                if neg is None:       # the constant
-                    v = body
-                    if i == 0:
-                        out += fnum(v) if v >= 0 else "-" + fnum(-v)
-                    else:
-                        out += (" + " + fnum(v)) if v >= 0 else (" - " + fnum(-v))
-                    continue
-                if i == 0:
-                    out += ("-" if neg else "") + body
-                else:
-                    out += (" - " if neg else " + ") + body
-            return out
-        if isinstance(e, se.Mul):
+        if isinstance(e, sym.Add):
+            return self.add_text(self.terms(e))
+        if isinstance(e, sym.Mul):
             neg, body = self.term(e)
             return ("-" if neg else "") + body
-        if isinstance(e, se.Pow):
+        if isinstance(e, sym.Pow):
             b, x = e.args
             if x.is_Integer:
                 k = int(x)
@@ -82,14 +90,48 @@ class Printer:
                 if k == -2:
                     return "(1.0/(%s*%s))" % (bs, bs)
             return "pow(%s, %s)" % (self(b), self(x))
-        if isinstance(e, se.cos):
-            return "cos(%s)" % self(e.args[0])
-        if isinstance(e, se.sin):
-            return "sin(%s)" % self(e.args[0])
+        if isinstance(e, (sym.cos, sym.sin)):
+            neg, body = self.trig(e)
+            return ("-" if neg else "") + body
         raise TypeError("cannot print %r" % (e,))
 
+    def terms(self, e):
+        """The (negative?, text) terms of a sum (a single term if e is not one), in print order:
+        sorted by text, the constant (None, value) last."""
+        ts = [self.term(a) for a in e.args] if isinstance(e, sym.Add) else [self.term(e)]
+        return sorted(ts, key=lambda t: (t[0] is None, t[1]))
+
+    def add_text(self, terms):
+        out = ""
+        for i, (neg, body) in enumerate(terms):
+            if neg is None:       # the constant
+                v = body
+                if i == 0:
+                    out += fnum(v) if v >= 0 else "-" + fnum(-v)
+                else:
+                    out += (" + " + fnum(v)) if v >= 0 else (" - " + fnum(-v))
+                continue
+            if i == 0:
+                out += ("-" if neg else "") + body
+            else:
+                out += (" - " if neg else " + ") + body
+        return out
+
+    def trig(self, e):
+        """(negative?, text) of cos(x) or sin(x) in ONE form whatever the engine made of it:
+        SymPy and symengine normalise the sign inside differently (cos(q - r) against
+        cos(-q + r), sin(q - r) against -sin(-q + r)). x is printed with its first term
+        positive, by cos(-x) = cos(x) and sin(-x) = -sin(x), which hold exactly in IEEE
+        arithmetic (fl(a - b) = -fl(b - a), and libm's sin is odd)."""
+        ts = self.terms(e.args[0])
+        flip = bool(ts[0][0])          # the first term is a negative product
+        if flip:
+            ts = [(None, -b) if neg is None else (not neg, b) for neg, b in ts]
+        fn = "cos" if isinstance(e, sym.cos) else "sin"
+        return (flip and fn == "sin"), "%s(%s)" % (fn, self.add_text(ts))
+
     def atom(self, e):
-        if isinstance(e, se.Add):
+        if isinstance(e, sym.Add):
             return "(" + self(e) + ")"
         if e.is_Number and float(e) < 0:
             return "(" + fnum(float(e)) + ")"
@@ -99,12 +141,16 @@ class Printer:
         """(negative?, text) of a product; (None, value) for a number."""
         if e.is_Number:
             return (None, float(e))
-        if isinstance(e, se.Mul):
+        if isinstance(e, sym.Mul):
             coef = 1.0
             facs = []
             for a in e.args:
                 if a.is_Number:
                     coef *= float(a)
+                elif isinstance(a, (sym.cos, sym.sin)):
+                    neg, txt = self.trig(a)
+                    coef = -coef if neg else coef
+                    facs.append(txt)
                 else:
                     facs.append(self.atom(a))
             facs.sort()
@@ -114,6 +160,8 @@ class Printer:
             if c != 1.0:
                 body = fnum(c) + "*" + body
             return (neg, body)
+        if isinstance(e, (sym.cos, sym.sin)):
+            return self.trig(e)
         return (False, self.atom(e))
 
 
@@ -198,8 +246,6 @@ class Emitter:
 
     def void_unused(self, L):
         """Add `(void)x;` after temporaries no other line of the function reads."""
-        import collections
-        import re
         cnt = collections.Counter(re.findall(r"\b[tcsd]\d+\b", "\n".join(L)))
         out = []
         for line in L:
@@ -219,7 +265,7 @@ class Emitter:
     # -- per-frame outputs
     def frame_T(self, fi):
         _, _, _, R, pt, _ = self.m.frames[fi]
-        z, o = se.Integer(0), se.Integer(1)
+        z, o = sym.Integer(0), sym.Integer(1)
         return [R[0][0], R[0][1], R[0][2], pt[0], R[1][0], R[1][1], R[1][2], pt[1],
                 R[2][0], R[2][1], R[2][2], pt[2], z, z, z, o]
 
@@ -231,292 +277,190 @@ class Emitter:
         return [x for row in J for x in row]
 
     def emit(self, progress=True):
+        """(C source, header) text."""
+        with sym.building():
+            return self._emit(progress)
+
+    def _emit(self, progress):
         m = self.m
-        N = self.name
-        n = m.n
-        nf = len(m.frames)
-        c = []
-        c.append("/* %s: arm dynamics generated by %s. Do not edit." % (N, VERSION))
-        c.append(" * Model: %s (sha256 %s)." % (self.source, self.sha))
-        c.append(" * Straight-line code, no heap, no static mutable state, thread-safe.")
-        c.append(" * Trade-off: size for speed. Every model constant is folded into straight-line")
-        c.append(" * arithmetic (M, g, Cdq, C in link frames; T, J, dJ progressive along the chain,")
-        c.append(" * the EE Jacobian unrolled, other frames' columns from a short loop). */")
-        c.append("#include <math.h>")
-        c.append('#include "%s.h"' % N)
-        c.append("")
-        c.append("/* J_v[:,j] += J_w[:,j] x r for a point at world offset r from the frame origin. */")
-        c.append("static void %s_shift_(double *J, const double r[3])" % N)
-        c.append("{")
-        c.append("    int j;")
-        c.append("    for (j = 0; j < %d; ++j) {" % n)
-        c.append("        const double wx = J[%d + j], wy = J[%d + j], wz = J[%d + j];" % (3 * n, 4 * n, 5 * n))
-        c.append("        J[j] += wy * r[2] - wz * r[1];")
-        c.append("        J[%d + j] += wz * r[0] - wx * r[2];" % n)
-        c.append("        J[%d + j] += wx * r[1] - wy * r[0];" % (2 * n))
-        c.append("    }")
-        c.append("}")
-        c.append("")
-        jt = ", ".join("0" if j.kind == "hinge" else "1" for j in m.arm.joints)
-        c.append("static const int %s_jtype_[%d] = {%s}; /* 0 hinge, 1 slide */" % (N, n, jt))
-        c.append("")
-        c.append("/* J (6 x n) of world point p moved by joints 0..nj-1 with world axes Z and anchors A (3 x n):")
-        c.append(" * hinge column (z x (p - a); z), slide column (z; 0), later columns 0. */")
-        c.append("static void %s_jac_(const double *Z, const double *A, const double p[3], int nj, double *J)" % N)
-        c.append("{")
-        c.append("    int j;")
-        c.append("    for (j = 0; j < %d; ++j)" % (6 * n))
-        c.append("        J[j] = 0.0;")
-        c.append("    for (j = 0; j < nj; ++j) {")
-        c.append("        const double *z = Z + 3 * j, *a = A + 3 * j;")
-        c.append("        if (%s_jtype_[j] == 0) {" % N)
-        c.append("            const double d0 = p[0] - a[0], d1 = p[1] - a[1], d2 = p[2] - a[2];")
-        c.append("            J[j] = z[1] * d2 - z[2] * d1;")
-        c.append("            J[%d + j] = z[2] * d0 - z[0] * d2;" % n)
-        c.append("            J[%d + j] = z[0] * d1 - z[1] * d0;" % (2 * n))
-        c.append("            J[%d + j] = z[0];" % (3 * n))
-        c.append("            J[%d + j] = z[1];" % (4 * n))
-        c.append("            J[%d + j] = z[2];" % (5 * n))
-        c.append("        } else {")
-        c.append("            J[j] = z[0];")
-        c.append("            J[%d + j] = z[1];" % n)
-        c.append("            J[%d + j] = z[2];" % (2 * n))
-        c.append("        }")
-        c.append("    }")
-        c.append("}")
-        c.append("")
-        c.append("/* d/dt of %s_jac_ along dq: W (6 x n) is the twist (w; v at the world origin) of the" % N)
-        c.append(" * body carrying joint j just before j acts, pd the velocity of p. */")
-        c.append("static void %s_djac_(const double *Z, const double *A, const double *W, const double p[3]," % N)
-        c.append("    const double pd[3], int nj, double *dJ)")
-        c.append("{")
-        c.append("    int j;")
-        c.append("    for (j = 0; j < %d; ++j)" % (6 * n))
-        c.append("        dJ[j] = 0.0;")
-        c.append("    for (j = 0; j < nj; ++j) {")
-        c.append("        const double *z = Z + 3 * j, *a = A + 3 * j, *w = W + 6 * j, *v = W + 6 * j + 3;")
-        c.append("        const double zd0 = w[1] * z[2] - w[2] * z[1];")
-        c.append("        const double zd1 = w[2] * z[0] - w[0] * z[2];")
-        c.append("        const double zd2 = w[0] * z[1] - w[1] * z[0];")
-        c.append("        if (%s_jtype_[j] == 0) {" % N)
-        c.append("            const double d0 = p[0] - a[0], d1 = p[1] - a[1], d2 = p[2] - a[2];")
-        c.append("            /* velocity of p relative to the anchor point moving with the body before j */")
-        c.append("            const double e0 = pd[0] - (v[0] + w[1] * a[2] - w[2] * a[1]);")
-        c.append("            const double e1 = pd[1] - (v[1] + w[2] * a[0] - w[0] * a[2]);")
-        c.append("            const double e2 = pd[2] - (v[2] + w[0] * a[1] - w[1] * a[0]);")
-        c.append("            dJ[j] = zd1 * d2 - zd2 * d1 + z[1] * e2 - z[2] * e1;")
-        c.append("            dJ[%d + j] = zd2 * d0 - zd0 * d2 + z[2] * e0 - z[0] * e2;" % n)
-        c.append("            dJ[%d + j] = zd0 * d1 - zd1 * d0 + z[0] * e1 - z[1] * e0;" % (2 * n))
-        c.append("            dJ[%d + j] = zd0;" % (3 * n))
-        c.append("            dJ[%d + j] = zd1;" % (4 * n))
-        c.append("            dJ[%d + j] = zd2;" % (5 * n))
-        c.append("        } else {")
-        c.append("            dJ[j] = zd0;")
-        c.append("            dJ[%d + j] = zd1;" % n)
-        c.append("            dJ[%d + j] = zd2;" % (2 * n))
-        c.append("        }")
-        c.append("    }")
-        c.append("}")
-        c.append("")
-        c.append("/* dJ_v[:,j] += dJ_w[:,j] x r + J_w[:,j] x (w x r), w = J_w dq (the frame's angular velocity). */")
-        c.append("static void %s_dshift_(double *dJ, const double *Jw, const double *dq, const double r[3])" % N)
-        c.append("{")
-        c.append("    int j;")
-        c.append("    double w[3] = {0.0, 0.0, 0.0}, rd[3];")
-        c.append("    for (j = 0; j < %d; ++j) {" % n)
-        c.append("        w[0] += Jw[j] * dq[j];")
-        c.append("        w[1] += Jw[%d + j] * dq[j];" % n)
-        c.append("        w[2] += Jw[%d + j] * dq[j];" % (2 * n))
-        c.append("    }")
-        c.append("    rd[0] = w[1] * r[2] - w[2] * r[1];")
-        c.append("    rd[1] = w[2] * r[0] - w[0] * r[2];")
-        c.append("    rd[2] = w[0] * r[1] - w[1] * r[0];")
-        c.append("    for (j = 0; j < %d; ++j) {" % n)
-        c.append("        const double ax = dJ[%d + j], ay = dJ[%d + j], az = dJ[%d + j];" % (3 * n, 4 * n, 5 * n))
-        c.append("        const double bx = Jw[j], by = Jw[%d + j], bz = Jw[%d + j];" % (n, 2 * n))
-        c.append("        dJ[j] += ay * r[2] - az * r[1] + by * rd[2] - bz * rd[1];")
-        c.append("        dJ[%d + j] += az * r[0] - ax * r[2] + bz * rd[0] - bx * rd[2];" % n)
-        c.append("        dJ[%d + j] += ax * r[1] - ay * r[0] + bx * rd[1] - by * rd[0];" % (2 * n))
-        c.append("    }")
-        c.append("}")
-        c.append("")
-
-        def rvec(fi, ind):
-            """r = R offset, the offset in world axes; constant 0 and +-1 entries folded
-            (the C compiler may not fold 0.0 * x itself: x could be Inf or NaN)."""
-            R = self.frame_R(fi)
-            out = ["%sdouble r[3];" % ind]
-            for i in range(3):
-                terms = []
-                for k in range(3):
-                    e = self.pr(R[3 * i + k])
-                    if e in ("0.0", "-0.0"):
-                        continue
-                    terms.append({"1.0": "offset[%d]", "-1.0": "-offset[%d]"}.get(e, "(" + e + ")*offset[%d]") % k)
-                out.append("%sr[%d] = %s;" % (ind, i, " + ".join(terms) if terms else "0.0"))
-            return out
-
-        def timed(label, fn):
-            t0 = time.time()
-            out = fn()
-            if progress:
-                sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (N, label, time.time() - t0))
-            return out
-
-        def chain(head, base_of, frame_block, arrays=0):
-            """Progressive straight-line code: the chain's shared temporaries body by
-            body, each frame's own outputs in an `if (frame == k)` block right after
-            its body, so a frame computes only the prefix of the chain it needs."""
-            L = list(head) + ["    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
-            if arrays:
-                L.append("    double Z[%d] = {0.0}, A[%d] = {0.0}%s;" % (3 * n, 3 * n, (", W[%d] = {0.0}" % (6 * n)) if arrays == 2 else ""))
-            defined = set()
-            for bi in range(len(m.arm.bodies)):
-                idx = m.p.needed(base_of(bi), defined)
-                L += self.defs(idx, "    ")
-                defined |= set(idx)
-                if arrays:
-                    for j in range(n):
-                        if m.jbody[j] == bi:
-                            L += ["    Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
-                            L += ["    A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
-                            if arrays == 2:
-                                tw = list(m.Vj[j][0]) + list(m.Vj[j][1])
-                                L += ["    W[%d] = %s;" % (6 * j + r, self.pr(tw[r])) for r in range(6)]
-                for fi in range(nf):
-                    if m.frames[fi][2] != bi:
-                        continue
-                    L.append("    if (frame == %d) { /* %s */" % (fi, m.frames[fi][0]))
-                    L += frame_block(fi, defined)
-                    L += ["        return 0;", "    }"]
-            L += ["    return -1;", "}", ""]
-            return self.void_unused(L)
-
-        def base_fk(bi):
-            R, pb = m.bR[bi], m.bp[bi]
-            return [x for row in R for x in row] + list(pb)
-
-        def base_J(bi):
-            out = base_fk(bi)
-            for j in range(m.n):
-                if m.jbody[j] == bi:
-                    out += list(m.jz[j]) + list(m.ja[j])
-            return out
-
-        def base_dJ(bi):
-            out = base_J(bi)
-            for j in range(m.n):
-                if m.jbody[j] == bi:
-                    out += list(m.Vj[j][0]) + list(m.Vj[j][1])
-            return out + list(m.Vb[bi][0]) + list(m.Vb[bi][1])
-
-        def blk_T(fi, defined):
-            outs = self.frame_T(fi)
-            _, d = self.block(outs, "        ", defined)
-            return d + self.assign("T", outs, "        ")
-
-        def nj_of(fi):
-            bi = m.frames[fi][2]
-            return sum(1 for j in range(n) if m.jbody[j] <= bi)
-
-        def blk_J(fi, defined):
-            if fi == m.ee_frame:
-                outs = self.flatten(m.jacobian(fi))
-                idx, d = self.block(outs, "        ", defined)
-                L = d + self.assign("J", outs, "        ")
-            else:
-                pt = list(m.frames[fi][4])
-                idx, d = self.block(pt, "        ", defined)
-                L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
-                         "        %s_jac_(Z, A, p, %d, J);" % (N, nj_of(fi))]
-            L += ["        if (offset) {"]
-            _, d2 = self.block(self.frame_R(fi), "            ", defined | set(idx))
-            return L + d2 + rvec(fi, "            ") + ["            %s_shift_(J, r);" % N, "        }"]
-
-        def blk_dJ(fi, defined):
-            pt = list(m.frames[fi][4])
-            jf = m.frame_joint[fi]
-            tw = m.Vb[m.frames[fi][2]] if jf is None else m.Vj[jf]
-            pd = m.V.add(tw[1], m.V.cross(tw[0], pt))
-            idx, d = self.block(pt + pd, "        ", defined)
-            L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
-                     "        const double pd[3] = {%s};" % ", ".join(self.pr(x) for x in pd),
-                     "        %s_djac_(Z, A, W, p, pd, %d, dJ);" % (N, nj_of(fi))]
-            L += ["        if (offset) {"]
-            jw = self.flatten(m.jacobian(fi)[3:])
-            _, d2 = self.block(self.frame_R(fi) + jw, "            ", defined | set(idx))
-            L += d2 + ["            double jw[%d];" % (3 * n)] + self.assign("jw", jw, "            ")
-            return L + rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
-
-        def gen_T():
-            return chain(self.head("T") + ["{", "    (void)q;"], base_fk, blk_T)
-
-        def gen_J():
-            return chain(self.head("J") + ["{", "    (void)q;"], base_J, blk_J, 1)
-
-        def gen_dJ():
-            return chain(self.head("dJ") + ["{", "    (void)q;", "    (void)dq;"], base_dJ, blk_dJ, 2)
-
-        def simple(fname, arr, outs, params):
-            L = self.head(fname) + ["{"]
-            L += ["    (void)%s;" % x for x in params]
-            _, d = self.block(outs, "    ")
-            return L + d + self.assign(arr, outs, "    ") + ["}", ""]
-
-        Mflat = self.flatten(m.M)
-        c += timed("T", gen_T)
-        c += timed("J", gen_J)
-        c += timed("M", lambda: simple("M", "M", Mflat, ["q"]))
-        c += timed("g", lambda: simple("g", "g", m.g, ["q"]))
-        c += timed("Cdq", lambda: simple("Cdq", "c", m.Cdq, ["q", "dq"]))
+        c = ctemplate.source_head(self.name, VERSION, ctext(self.source), self.sha, [j.kind for j in m.arm.joints])
+        # Order matters: dJ adds temporaries to the shared Program as it goes.
+        parts = [("T", self.gen_T), ("J", self.gen_J),
+                 ("M", lambda: self.simple("M", "M", self.flatten(m.M), ["q"])),
+                 ("g", lambda: self.simple("g", "g", m.g, ["q"])),
+                 ("Cdq", lambda: self.simple("Cdq", "c", m.Cdq, ["q", "dq"]))]
         if m.with_derivs:
-            c += timed("dJ", gen_dJ)
-            c += timed("C", lambda: simple("C", "C", self.flatten(m.C), ["q", "dq"]))
-
-        def gen_osc():
-            L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
-                 "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
-            base = Mflat + list(m.g)
-            idx, d = self.block(base, "    ")
-            L += d
-            L += ["    if (M) {"] + self.assign("M", Mflat, "        ") + ["    }"]
-            L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
-            _, d2 = self.block(m.Cdq, "        ", idx)
-            L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
-            L += ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
-            za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
-            idxz, dz = self.block(za, "        ", idx)
-            L += dz
-            idx = sorted(set(idx) | set(idxz))
-            for j in range(n):
-                L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
-                L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
-            for fi in range(nf):
-                To = self.frame_T(fi)
-                ee = fi == m.ee_frame
-                Jo = self.flatten(m.jacobian(fi)) if ee else []
-                idx2, d3 = self.block(To + Jo, "            ", idx)
-                L.append("        if (frame == %d) { /* %s */" % (fi, m.frames[fi][0]))
-                L += d3
-                L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
-                L += ["            if (J) {"]
-                if ee:
-                    L += self.assign("J", Jo, "                ")
-                else:
-                    L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
-                          "                %s_jac_(Z, A, p, %d, J);" % (N, nj_of(fi))]
-                L += ["                if (offset) {"] + rvec(fi, "                    ")
-                L += ["                    %s_shift_(J, r);" % N, "                }", "            }"]
-                L += ["        }"]
-            L += ["    }", "    return 0;", "}", ""]
-            return self.void_unused(L)
-
-        c += timed("osc_terms", gen_osc)
+            parts += [("dJ", self.gen_dJ), ("C", lambda: self.simple("C", "C", self.flatten(m.C), ["q", "dq"]))]
+        parts.append(("osc_terms", self.gen_osc))
+        for label, fn in parts:
+            t0 = time.time()
+            c += fn()
+            if progress:
+                sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (self.name, label, time.time() - t0))
         c += self.descriptor()
         return "\n".join(c) + "\n", self.header()
 
-    def cstr(self, s):
-        return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    def rvec(self, fi, ind):
+        """r = R offset, the offset in world axes; constant 0 and +-1 entries folded
+        (the C compiler may not fold 0.0 * x itself: x could be Inf or NaN)."""
+        R = self.frame_R(fi)
+        out = ["%sdouble r[3];" % ind]
+        for i in range(3):
+            terms = []
+            for k in range(3):
+                e = self.pr(R[3 * i + k])
+                if e in ("0.0", "-0.0"):
+                    continue
+                terms.append({"1.0": "offset[%d]", "-1.0": "-offset[%d]"}.get(e, "(" + e + ")*offset[%d]") % k)
+            out.append("%sr[%d] = %s;" % (ind, i, " + ".join(terms) if terms else "0.0"))
+        return out
+
+    def chain(self, head, base_of, frame_block, arrays=0):
+        """Progressive straight-line code: the chain's shared temporaries body by
+        body, each frame's own outputs in an `if (frame == k)` block right after
+        its body, so a frame computes only the prefix of the chain it needs."""
+        m, n, nf = self.m, self.m.n, len(self.m.frames)
+        L = list(head) + ["    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
+        if arrays:
+            L.append("    double Z[%d] = {0.0}, A[%d] = {0.0}%s;" % (3 * n, 3 * n, (", W[%d] = {0.0}" % (6 * n)) if arrays == 2 else ""))
+        defined = set()
+        for bi in range(len(m.arm.bodies)):
+            idx = m.p.needed(base_of(bi), defined)
+            L += self.defs(idx, "    ")
+            defined |= set(idx)
+            if arrays:
+                for j in range(n):
+                    if m.jbody[j] == bi:
+                        L += ["    Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+                        L += ["    A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
+                        if arrays == 2:
+                            tw = list(m.Vj[j][0]) + list(m.Vj[j][1])
+                            L += ["    W[%d] = %s;" % (6 * j + r, self.pr(tw[r])) for r in range(6)]
+            for fi in range(nf):
+                if m.frames[fi][2] != bi:
+                    continue
+                L.append("    if (frame == %d) { /* %s */" % (fi, ctext(m.frames[fi][0])))
+                L += frame_block(fi, defined)
+                L += ["        return 0;", "    }"]
+        L += ["    return -1;", "}", ""]
+        return self.void_unused(L)
+
+    def base_fk(self, bi):
+        m = self.m
+        R, pb = m.bR[bi], m.bp[bi]
+        return [x for row in R for x in row] + list(pb)
+
+    def base_J(self, bi):
+        m = self.m
+        out = self.base_fk(bi)
+        for j in range(m.n):
+            if m.jbody[j] == bi:
+                out += list(m.jz[j]) + list(m.ja[j])
+        return out
+
+    def base_dJ(self, bi):
+        m = self.m
+        out = self.base_J(bi)
+        for j in range(m.n):
+            if m.jbody[j] == bi:
+                out += list(m.Vj[j][0]) + list(m.Vj[j][1])
+        return out + list(m.Vb[bi][0]) + list(m.Vb[bi][1])
+
+    def blk_T(self, fi, defined):
+        outs = self.frame_T(fi)
+        _, d = self.block(outs, "        ", defined)
+        return d + self.assign("T", outs, "        ")
+
+    def nj_of(self, fi):
+        m, n = self.m, self.m.n
+        bi = m.frames[fi][2]
+        return sum(1 for j in range(n) if m.jbody[j] <= bi)
+
+    def blk_J(self, fi, defined):
+        m, N = self.m, self.name
+        if fi == m.ee_frame:
+            outs = self.flatten(m.jacobian(fi))
+            idx, d = self.block(outs, "        ", defined)
+            L = d + self.assign("J", outs, "        ")
+        else:
+            pt = list(m.frames[fi][4])
+            idx, d = self.block(pt, "        ", defined)
+            L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
+                     "        %s_jac_(Z, A, p, %d, J);" % (N, self.nj_of(fi))]
+        L += ["        if (offset) {"]
+        _, d2 = self.block(self.frame_R(fi), "            ", defined | set(idx))
+        return L + d2 + self.rvec(fi, "            ") + ["            %s_shift_(J, r);" % N, "        }"]
+
+    def blk_dJ(self, fi, defined):
+        m, N, n = self.m, self.name, self.m.n
+        pt = list(m.frames[fi][4])
+        jf = m.frame_joint[fi]
+        tw = m.Vb[m.frames[fi][2]] if jf is None else m.Vj[jf]
+        pd = m.V.add(tw[1], m.V.cross(tw[0], pt))
+        idx, d = self.block(pt + pd, "        ", defined)
+        L = d + ["        const double p[3] = {%s};" % ", ".join(self.pr(x) for x in pt),
+                 "        const double pd[3] = {%s};" % ", ".join(self.pr(x) for x in pd),
+                 "        %s_djac_(Z, A, W, p, pd, %d, dJ);" % (N, self.nj_of(fi))]
+        L += ["        if (offset) {"]
+        jw = self.flatten(m.jacobian(fi)[3:])
+        _, d2 = self.block(self.frame_R(fi) + jw, "            ", defined | set(idx))
+        L += d2 + ["            double jw[%d];" % (3 * n)] + self.assign("jw", jw, "            ")
+        return L + self.rvec(fi, "            ") + ["            %s_dshift_(dJ, jw, dq, r);" % N, "        }"]
+
+    def gen_T(self):
+        return self.chain(self.head("T") + ["{", "    (void)q;"], self.base_fk, self.blk_T)
+
+    def gen_J(self):
+        return self.chain(self.head("J") + ["{", "    (void)q;"], self.base_J, self.blk_J, 1)
+
+    def gen_dJ(self):
+        return self.chain(self.head("dJ") + ["{", "    (void)q;", "    (void)dq;"], self.base_dJ, self.blk_dJ, 2)
+
+    def simple(self, fname, arr, outs, params):
+        L = self.head(fname) + ["{"]
+        L += ["    (void)%s;" % x for x in params]
+        _, d = self.block(outs, "    ")
+        return L + d + self.assign(arr, outs, "    ") + ["}", ""]
+
+    def gen_osc(self):
+        m, N, n, nf = self.m, self.name, self.m.n, len(self.m.frames)
+        L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
+             "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
+        Mflat = self.flatten(m.M)
+        base = Mflat + list(m.g)
+        idx, d = self.block(base, "    ")
+        L += d
+        L += ["    if (M) {"] + self.assign("M", Mflat, "        ") + ["    }"]
+        L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
+        _, d2 = self.block(m.Cdq, "        ", idx)
+        L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
+        L += ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
+        za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
+        idxz, dz = self.block(za, "        ", idx)
+        L += dz
+        idx = sorted(set(idx) | set(idxz))
+        for j in range(n):
+            L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+            L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
+        for fi in range(nf):
+            To = self.frame_T(fi)
+            ee = fi == m.ee_frame
+            Jo = self.flatten(m.jacobian(fi)) if ee else []
+            idx2, d3 = self.block(To + Jo, "            ", idx)
+            L.append("        if (frame == %d) { /* %s */" % (fi, ctext(m.frames[fi][0])))
+            L += d3
+            L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
+            L += ["            if (J) {"]
+            if ee:
+                L += self.assign("J", Jo, "                ")
+            else:
+                L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
+                      "                %s_jac_(Z, A, p, %d, J);" % (N, self.nj_of(fi))]
+            L += ["                if (offset) {"] + self.rvec(fi, "                    ")
+            L += ["                    %s_shift_(J, r);" % N, "                }", "            }"]
+            L += ["        }"]
+        L += ["    }", "    return 0;", "}", ""]
+        return self.void_unused(L)
 
     def descriptor(self):
         m, N, arm = self.m, self.name, self.m.arm
@@ -526,9 +470,9 @@ class Emitter:
         def arr(ctype, nm, vals):
             return "static const %s %s_%s_[%d] = {%s};" % (ctype, N, nm, len(vals), ", ".join(vals))
 
-        L = [arr("char *const", "frame_names", [self.cstr(f[0]) for f in m.frames]),
+        L = [arr("char *const", "frame_names", [cstr(f[0]) for f in m.frames]),
              arr("int", "frame_kinds", [str(f[1]) for f in m.frames]),
-             arr("char *const", "joint_names", [self.cstr(j.name) for j in js]),
+             arr("char *const", "joint_names", [cstr(j.name) for j in js]),
              arr("int", "joint_types", ["0" if j.kind == "hinge" else "1" for j in js]),
              arr("int", "joint_limited", ["1" if j.limited else "0" for j in js]),
              arr("double", "q_min", [fnum(j.range[0] if j.limited else -math.inf) for j in js]),
@@ -538,15 +482,24 @@ class Emitter:
              arr("double", "armature", [fnum(j.armature) for j in js]),
              arr("double", "damping", [fnum(j.damping) for j in js]),
              "",
+             "/* Designated initializers: a field moved in armctl/model.h cannot miswire this. */",
              "const armctl_model %s_model = {" % N,
-             "    %s, %s, %s," % (self.cstr(N), self.cstr(self.source), self.cstr(self.key)),
-             "    %d, %d, %d," % (n, len(m.frames), m.ee_frame),
-             "    %s_frame_names_, %s_frame_kinds_," % (N, N),
-             "    %s_joint_names_, %s_joint_types_, %s_joint_limited_," % (N, N, N),
-             "    %s_q_min_, %s_q_max_, %s_tau_max_, %s_q_rest_, %s_armature_, %s_damping_," % ((N,) * 6),
-             "    {%s}," % ", ".join(fnum(x) for x in arm.gravity),
-             "    %s_T, %s_J, %s, %s_M, %s_g, %s, %s_Cdq, %s_osc_terms" % (
-                 N, N, (N + "_dJ") if m.with_derivs else "0", N, N, (N + "_C") if m.with_derivs else "0", N, N),
+             "    .abi_version = ARMCTL_MODEL_ABI_VERSION,",
+             "    .struct_size = (int)sizeof(armctl_model),",
+             "    .name = %s," % cstr(N),
+             "    .source = %s," % cstr(self.source),
+             "    .source_hash = %s," % cstr(self.key),
+             "    .ndof = %d, .nframes = %d, .ee_frame = %d," % (n, len(m.frames), m.ee_frame),
+             "    .frame_names = %s_frame_names_, .frame_kinds = %s_frame_kinds_," % (N, N),
+             "    .joint_names = %s_joint_names_, .joint_types = %s_joint_types_," % (N, N),
+             "    .joint_limited = %s_joint_limited_," % N,
+             "    .q_min = %s_q_min_, .q_max = %s_q_max_, .tau_max = %s_tau_max_," % (N, N, N),
+             "    .q_rest = %s_q_rest_, .armature = %s_armature_, .damping = %s_damping_," % (N, N, N),
+             "    .gravity = {%s}," % ", ".join(fnum(x) for x in arm.gravity),
+             "    .T = %s_T, .J = %s_J, .dJ = %s," % (N, N, (N + "_dJ") if m.with_derivs else "0"),
+             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq," % (
+                 N, N, (N + "_C") if m.with_derivs else "0", N),
+             "    .osc_terms = %s_osc_terms" % N,
              "};", ""]
         return L
 
@@ -555,19 +508,19 @@ class Emitter:
         n = m.n
         G = N.upper()
         L = ["/* %s: arm model generated by %s. Do not edit." % (N, VERSION),
-             " * Model: %s (sha256 %s)." % (self.source, self.sha),
+             " * Model: %s (sha256 %s)." % (ctext(self.source), self.sha),
              " * Content key (model + generator, = %s_model.source_hash): %s." % (N, self.key),
-             " * Chain world -> EE site \"%s\": %d joints (%s)." % (arm.ee_site, n,
-                                                                 ", ".join(j.name for j in arm.joints)),
+             " * Chain world -> EE site \"%s\": %d joints (%s)." % (ctext(arm.ee_site), n,
+                                                                 ", ".join(ctext(j.name) for j in arm.joints)),
              " *",
              " * Frames (id name kind): body frames = MuJoCo xpos/xmat, \"<body>:com\" = xipos/ximat,",
              " * \"<joint>:anchor\" = xanchor with the body's orientation, sites by name = site_xpos/xmat."]
         kinds = ("body", "com", "joint", "site")
         for fi, f in enumerate(m.frames):
-            L.append(" *   %2d %-28s %s" % (fi, f[0], kinds[f[1]]))
+            L.append(" *   %2d %-28s %s" % (fi, ctext(f[0]), kinds[f[1]]))
         L.append(" *")
         for line in self.lumped_note:
-            L += [" * " + w for w in textwrap.wrap(line, 96, subsequent_indent="  ",
+            L += [" * " + w for w in textwrap.wrap(ctext(line), 96, subsequent_indent="  ",
                                                    break_on_hyphens=False, break_long_words=False)]
         L += [" *",
               " * g is the torque that HOLDS the arm (+g, MuJoCo qfrc_bias at dq = 0);",

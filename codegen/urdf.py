@@ -16,19 +16,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from . import mjcf_writer as W
-from .sources import ModelError
+from .rotations import quat_from_mat, rpy_matrix
+from .errors import MAX_DEPTH, ModelError, check_name, floats, read_text
 
 EE_NAMES = ("EE", "ee_link", "tool0")   # first existing link wins, else the deepest leaf
-
-
-def rpy_matrix(rpy):
-    """URDF fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    Rx = np.array([[1.0, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    Ry = np.array([[cp, 0, sp], [0, 1.0, 0], [-sp, 0, cp]])
-    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1.0]])
-    return Rz @ Ry @ Rx
 
 
 class _Ctx:
@@ -47,19 +38,10 @@ class _Ctx:
         return v
 
     def floats(self, text, n, where):
-        parts = text.split()
-        if len(parts) != n:
-            raise self.err(where, "expected %d numbers, got %r" % (n, text))
-        out = []
-        for s in parts:
-            try:
-                x = float(s)
-            except ValueError:
-                raise self.err(where, "malformed number %r" % s) from None
-            if not math.isfinite(x):
-                raise self.err(where, "number %r is not finite" % s)
-            out.append(x)
-        return out
+        v, why = floats(text, n)
+        if why:
+            raise self.err(where, why)
+        return list(v)
 
     def float_attr(self, el, name, where, default=None, required=False):
         v = self.attr(el, name, where, required=required)
@@ -133,7 +115,7 @@ def _visual_geoms(cx, link_el, lname):
             gtype = "sphere"
         else:
             continue   # meshes (and anything else) are not converted
-        geoms.append(W.Geom(type=gtype, size=size, pos=pos, quat=W.quat_from_mat(R)))
+        geoms.append(W.Geom(type=gtype, size=size, pos=pos, quat=quat_from_mat(R)))
     return geoms
 
 
@@ -142,15 +124,17 @@ def parse(path, ee=None):
     path = pathlib.Path(path)
     cx = _Ctx(path)
     try:
-        root_el = ET.fromstring(path.read_text())
+        root_el = ET.fromstring(read_text(path))
     except ET.ParseError as e:
         raise ModelError("%s: not well-formed XML: %s" % (path, e)) from None
     if root_el.tag != "robot":
         raise cx.err("<%s>" % root_el.tag, "the root element must be <robot>")
     name = root_el.get("name") or path.name.split(".")[0]
+    if root_el.get("name") is not None:
+        check_name(path, "<robot>", name)
     links = {}
     for el in root_el.findall("link"):
-        ln = cx.attr(el, "name", "<link>", required=True)
+        ln = check_name(path, "<link>", cx.attr(el, "name", "<link>", required=True))
         if ln in links:
             raise cx.err("link '%s'" % ln, "duplicate link name")
         links[ln] = el
@@ -160,7 +144,7 @@ def parse(path, ee=None):
     parent_of = {}    # child link -> joint name
     children = {ln: [] for ln in links}   # parent link -> [joint names], document order
     for el in root_el.findall("joint"):
-        jn = cx.attr(el, "name", "<joint>", required=True)
+        jn = check_name(path, "<joint>", cx.attr(el, "name", "<joint>", required=True))
         where = "joint '%s'" % jn
         if jn in joints:
             raise cx.err(where, "duplicate joint name")
@@ -203,6 +187,8 @@ def parse(path, ee=None):
             c = joints[jn]["child"]
             seen.add(c)
             depth[c] = depth[ln] + 1
+            if depth[c] > MAX_DEPTH:
+                raise cx.err("link '%s'" % c, "links nested more than %d deep (codegen's limit)" % MAX_DEPTH)
             stack.append(c)
     unreached = [ln for ln in links if ln not in seen]
     if unreached:
@@ -312,9 +298,9 @@ def to_model(path, ee=None):
         ln = j["child"]
         pos, R = cx.origin(j["el"], "joint '%s'" % jn)
         if ln == "EE":
-            return W.Site("EE", pos, W.quat_from_mat(R))
+            return W.Site("EE", pos, quat_from_mat(R))
         jt = _joint(cx, jn, j)
-        body = W.Body(name=ln, pos=pos, quat=W.quat_from_mat(R),
+        body = W.Body(name=ln, pos=pos, quat=quat_from_mat(R),
                       joints=[jt] if jt is not None else [],
                       inertial=_inertial(cx, links[ln], ln),
                       geoms=_visual_geoms(cx, links[ln], ln),

@@ -30,7 +30,6 @@ import hashlib
 import os
 import pathlib
 import shutil
-import sys
 import tempfile
 
 import numpy as np
@@ -53,12 +52,22 @@ _CF = ctypes.CFUNCTYPE(None, _vp, _vp, _vp)
 _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp, _vp, _vp)
 
 
+# ARMCTL_MODEL_ABI_VERSION of the core/include/armctl/model.h that _Model mirrors.
+ABI_VERSION = 1
+
+
+class ABIError(RuntimeError):
+    """A generated arm library whose descriptor was built against another model.h."""
+
+
 class _Model(ctypes.Structure):
     """Mirror of armctl_model (core/include/armctl/model.h), one row per field in
     the header's order; its size is checked against the C's sizeof(armctl_model)
-    before the first arm is read (_check_mirrors)."""
+    before the first arm is read (_check_mirrors). Bump ABI_VERSION with the header's."""
     _fields_ = [
         # ---- armctl_model fields, in model.h order --------------------------
+        ("abi_version", ctypes.c_int),     # ARMCTL_MODEL_ABI_VERSION it was built against
+        ("struct_size", ctypes.c_int),     # its sizeof(armctl_model)
         ("name", ctypes.c_char_p),
         ("source", ctypes.c_char_p),
         ("source_hash", ctypes.c_char_p),
@@ -103,14 +112,17 @@ def _check_mirrors():
     if _checked or not _lib.built():
         return
     _ffi.check_struct("armctl_model", _Model)
+    if _ffi.const("ARMCTL_MODEL_ABI_VERSION") != ABI_VERSION:
+        raise ABIError("armctl.arms mirrors model.h ABI version %d, the core was built with %d"
+                       % (ABI_VERSION, _ffi.const("ARMCTL_MODEL_ABI_VERSION")))
     _ffi.check_enum("ARMCTL_FRAME_", KINDS)
     _ffi.check_enum("ARMCTL_JOINT_", JOINT_TYPES)
     _checked.append(True)
 
 
 def _codegen():
-    if str(REPO) not in sys.path:
-        sys.path.insert(0, str(REPO))
+    # imported on first use (SymPy is slow to import); codegen is the armctl-codegen
+    # package (pyproject.toml at the repo root), installed editable by `make deps`
     import codegen.build
     return codegen.build
 
@@ -122,14 +134,26 @@ def cache_root():
     return pathlib.Path.home() / ".cache" / "armctl" / "arms"
 
 
+def _abi_problem(d):
+    """Why descriptor d was not built against the model.h _Model mirrors, or None.
+    Reads only the first two fields, which every ABI version keeps in place."""
+    if d.abi_version != ABI_VERSION or d.struct_size != ctypes.sizeof(_Model):
+        return ("descriptor ABI version %d, size %d bytes; this armctl expects version %d, %d bytes "
+                "(built against another core/include/armctl/model.h: regenerate the arm)"
+                % (d.abi_version, d.struct_size, ABI_VERSION, ctypes.sizeof(_Model)))
+    return None
+
+
 def _read_hash(so, name):
     _check_mirrors()
     try:
         lib = ctypes.CDLL(str(so))
         d = _Model.in_dll(lib, name + "_model")
-        return lib, d.source_hash.decode()
     except (OSError, ValueError):  # not loadable, or no NAME_model in it
         return None, None
+    if _abi_problem(d):           # stale build: regenerate into the cache instead
+        return None, None
+    return lib, d.source_hash.decode()
 
 
 def _locate(path, name, ee, build_first):
@@ -213,6 +237,9 @@ class Arm:
         self._lib = lib
         self._d = _Model.in_dll(lib, name + "_model")
         d = self._d
+        bad = _abi_problem(d)
+        if bad:
+            raise ABIError("armctl.arms: %s: %s_model: %s" % (getattr(lib, "_name", lib), name, bad))
         n = self.ndof = d.ndof
         self.name = name
         self.source = source

@@ -71,10 +71,13 @@ bench-demo: $(BENCH_DEMO_BIN)
 # run once each into a scratch directory (never the make-managed $(ARMS_DIR)).
 # seconds = `python -m codegen` wall time (what the issue's limits are about);
 # cc_O2_seconds = compiling the generated C afterwards, for information.
+# engine = the symbolic engine that ran (ARMCTL_SYMBOLIC, default sympy, the
+# engine of record; the issue's target is <= 10 s an arm on it).
 bench-codegen:
 	@mkdir -p $(BENCH_DIR)/gen
 	@$(PY) tests/codegen/randarm.py 6 > $(BENCH_DIR)/gen/randarm8.xml
-	@total=0; for m in $(addprefix sim/models/,$(addsuffix .xml,$(BENCH_ARM_NAMES))) $(BENCH_DIR)/gen/randarm8.xml; do \
+	@eng=$$($(PY) -c 'from codegen import symbolic; print(symbolic.NAME)') || exit 1; \
+	total=0; for m in $(addprefix sim/models/,$(addsuffix .xml,$(ARM_NAMES))) $(BENCH_DIR)/gen/randarm8.xml; do \
 	  a=$$(basename $$m .xml); rm -rf $(BENCH_DIR)/gen/$$a; \
 	  t0=$$(date +%s%N); \
 	  $(PY) -m codegen $$m --name $$a --out $(BENCH_DIR)/gen/$$a --quiet || exit 1; \
@@ -82,15 +85,31 @@ bench-codegen:
 	  $(CC) $(CFLAGS) -I$(BENCH_DIR)/gen/$$a -c $(BENCH_DIR)/gen/$$a/$$a.c -o $(BENCH_DIR)/gen/$$a/$$a.o || exit 1; \
 	  t2=$$(date +%s%N); \
 	  case $$a in randarm*) ;; *) total=$$((total + us));; esac; \
-	  echo "bench: codegen_$$a median_us=$$us p99_us=$$us runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$us/1e6}") cc_O2_seconds=$$(awk "BEGIN{printf \"%.2f\", ($$t2-$$t1)/1e9}") c_bytes=$$(wc -c < $(BENCH_DIR)/gen/$$a/$$a.c)"; \
+	  echo "bench: codegen_$$a median_us=$$us p99_us=$$us runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$us/1e6}") engine=$$eng target_seconds=10 cc_O2_seconds=$$(awk "BEGIN{printf \"%.2f\", ($$t2-$$t1)/1e9}") c_bytes=$$(wc -c < $(BENCH_DIR)/gen/$$a/$$a.c)"; \
 	done; \
-	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") target_seconds=60"
+	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") engine=$$eng target_seconds=60"
 
 BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
 
+# ---- armctld (issue 13; bench_daemon.c, inside tests/netns-run) -------------
+#   daemon_state_to_command_udpm (vs lcm_udpm_state_command_rtt of the same run),
+#   lockstep_rtf_ur5 (armsim + armctld), daemon_jitter_1khz (10 s realtime)
+BENCH_DAEMON_BIN := $(BIN)/bench_daemon
+$(BENCH_DAEMON_BIN): tools/bench/bench_daemon.c $(BENCH_HDRS) $(wildcard core/daemon/*.h) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(ARMCTL_MSG_CFLAGS) $(LDFLAGS) -o $@ $< $(ARMCTL_MSG_OBJS) $(LIBARMLCM) $(BUILD)/libarmctl.a $(LCM_LIBS) -lm
+ALL_TARGETS += $(BENCH_DAEMON_BIN)
+.PHONY: bench-daemon
+bench-daemon: $(BENCH_DAEMON_BIN) $$(ARMCTLD_BIN) $$(ARMSIM_BIN) $$(ARM_LIBS_SO)
+	@tests/netns-run $(BENCH_DAEMON_BIN) rtt $(ARMCTLD_BIN) 2000
+	@tests/netns-run $(BENCH_DAEMON_BIN) rtf $(ARMCTLD_BIN) $(ARMSIM_BIN) 3
+	@tests/netns-run $(BENCH_DAEMON_BIN) jitter $(ARMCTLD_BIN) $(ARMSIM_BIN) 10
+BENCH_RUNS += bench-daemon
+
 # ---- bench-osc: one OSC step, C vs armctl.controllers vs the numpy baseline --
-# bench_osc_NAME links tools/bench/bench_osc.c with libNAME.a; bench_osc.py
+# $(BIN)/bench_osc_NAME links tools/bench/bench_osc.c with libNAME.a; bench_osc.py
 # times the Python API and the fixed numpy baseline and prints the three lines.
+# (A pattern rule and lazy lists: ARM_NAMES is codegen's, read in any order.)
 BENCH_OSC_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
 BENCH_OSC_BINS  = $(foreach a,$(BENCH_OSC_ARMS),$(BIN)/bench_osc_$(a))
 
@@ -105,3 +124,21 @@ bench-osc: $$(BENCH_OSC_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
 	@$(PY) tools/bench/bench_osc.py $(BENCH_OSC_ARMS)
 
 BENCH_RUNS += bench-osc
+
+# ---- bench-sliding (controllers part 2): one Cartesian Sliding step, C vs
+# armctl.controllers vs a fixed numpy baseline (bench_sliding.c / .py; same
+# shape as bench-osc).
+BENCH_SLIDING_ARMS  = $(filter ur5 jaco2,$(ARM_NAMES))
+BENCH_SLIDING_BINS  = $(foreach a,$(BENCH_SLIDING_ARMS),$(BIN)/bench_sliding_$(a))
+
+$(BIN)/bench_sliding_%: tools/bench/bench_sliding.c $(BENCH_HDRS) $$(ARMS_DIR)/$$*/lib$$*.a $(BUILD)/libarmctl.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itools/bench -DARM_DESC=$*_model $(LDFLAGS) -o $@ $< $(ARMS_DIR)/$*/lib$*.a $(BUILD)/libarmctl.a -lm
+
+ALL_TARGETS += $(BENCH_SLIDING_BINS)
+
+.PHONY: bench-sliding
+bench-sliding: $$(BENCH_SLIDING_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
+	@$(PY) tools/bench/bench_sliding.py $(BENCH_SLIDING_ARMS)
+
+BENCH_RUNS += bench-sliding
