@@ -4,6 +4,9 @@ inside the private network namespace:
     tests/netns-run .venv/bin/python tests/jaco2/jaco2_scenarios.py SCENARIO
 
 Scenarios (each starts its own kinova_simd with a log, and jaco2d):
+  reach    armctld (OSC, lockstep on jaco2d's STATEs) moves the arm to three
+           xyz targets, each within 5 mm by forward kinematics of jaco2d's
+           STATE; the loop rate (STATE/COMMAND pairs per second) >= 400 Hz.
   kill     gravity-compensating TORQUE commands (g(q) of the generated jaco2),
            then SIGKILL jaco2d: the arm's log must show every joint back in
            position mode within 200 ms of its last torque packet, and
@@ -39,16 +42,18 @@ import time
 
 import lcm
 
-from armctl import arms, msgs
-
 REPO = pathlib.Path(__file__).resolve().parents[2]
+if str(REPO) not in sys.path:
+    sys.path.insert(0, str(REPO))   # codegen (armctl.arms may regenerate an arm through it)
+
+from armctl import arms, msgs  # noqa: E402
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 SIMD = BUILD / "bin" / "kinova_simd"
 JACO2D = BUILD / "bin" / "jaco2d"
 SIMLIB = BUILD / "sim" / "kinova_sim" / "libkinova_sim.so"
 D = msgs.driver_status_t
 C = msgs.command_t
-PREFIX = "J2T"
+PREFIX = "J2T"   # also armctld's in the reach scenario
 MAX_TORQUE = [40, 80, 40, 20, 20, 20]
 HOME = [0.0, 2.79, 2.62, 4.71, 0.0, 3.04]
 
@@ -429,7 +434,67 @@ def sc_hand(ck):
         rig.close()
 
 
-SCENARIOS = {"kill": sc_kill, "faults": sc_faults, "stall": sc_stall, "dead": sc_dead, "mute": sc_mute,
+def sc_reach(ck):
+    """armctld (OSC, lockstep: one COMMAND per STATE on the STATE's utime) + jaco2d
+    + the simulated arm: three xyz targets, each within 5 mm by forward
+    kinematics of jaco2d's own STATE; the loop rate (COMMANDs answered per second)."""
+    sys.path.insert(0, str(REPO / "tests" / "daemon"))
+    import numpy as np
+    import harness as H
+    arm = arms.load("jaco2")
+    rig = Rig()
+    procs = H.Procs()
+    fig = {}
+    try:
+        d = H.armctld(procs, "jaco2", PREFIX, "lockstep")
+        bus = H.Bus(PREFIX, keep_commands=False)
+        ok = bus.wait_status(lambda st: st.state_seq >= 0, 20)
+        if not ck("status_first", ok, "no STATUS with a state"):
+            return fig
+        ck("driver_torque_mode", bus.pump(5, lambda: bus.drivers and bus.drivers[-1][1].mode == D.MODE_TORQUE),
+           bus.drivers[-1][1].mode if bus.drivers else None)
+        bus.pump(1.0)
+        q0 = list(bus.state.q[:6])
+        x0, _ = H.ee_pose(arm, q0)
+        errs, times = [], []
+        t_all = time.monotonic()
+        n_all = bus.states
+        for k, step in enumerate([(0.10, -0.10, -0.10), (-0.05, 0.10, 0.05), (0.05, 0.05, -0.10)]):
+            xg = np.asarray(x0) + np.array(step)
+            tgt = bus.send("TARGET", H.task_target(xg))
+            t0 = time.monotonic()
+            ok = bus.wait_status(lambda st: st.mode == S_MODE_RUNNING and st.target_seq == tgt.seq and
+                                 st.error_pos < 2e-3, 30)
+            bus.pump(0.5)   # settle, then measure from the driver's own state
+            x, _ = H.ee_pose(arm, bus.state.q)
+            e = float(np.linalg.norm(x - xg))
+            errs.append(round(e * 1e3, 3))
+            times.append(round(time.monotonic() - t0, 2))
+            ck(f"target_{k + 1}_within_5mm", ok and e < 5e-3, f"{e * 1e3:.2f} mm (STATUS {bus.status().error_pos})")
+        dt = time.monotonic() - t_all
+        loop_hz = (bus.states - n_all) / dt
+        st = bus.status()
+        fig.update(reach_errors_mm=errs, reach_times_s=times, loop_hz=round(loop_hz, 1))
+        ck("loop_rate_400hz", loop_hz >= 400, f"{loop_hz:.1f} STATE/COMMAND pairs per second")
+        ck("no_rejections", sum(getattr(st, "rejected_" + r) for r in
+                                ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale",
+                                 "invalid", "order")) == 0, "")
+        dd = bus.drivers[-1][1]
+        ck("commands_applied", dd.commands_applied > 0.9 * (bus.states - n_all), (dd.commands_applied,
+                                                                                   bus.states - n_all))
+        ck("armctld_exit_0", procs.stop(d) == 0, "")
+        rig.stop_jaco2d()
+        st = rig.read_stats()
+        fig["bus"] = {k: st.get(k) for k in ("cycles", "cycles_incomplete", "replies_missing", "torque_inits")}
+        return fig
+    finally:
+        procs.close()
+        rig.close()
+
+
+S_MODE_RUNNING = msgs.status_t.MODE_RUNNING
+
+SCENARIOS = {"reach": sc_reach, "kill": sc_kill, "faults": sc_faults, "stall": sc_stall, "dead": sc_dead, "mute": sc_mute,
              "sign": sc_sign, "home": sc_home, "hand": sc_hand}
 
 

@@ -1,8 +1,8 @@
 """jaco2d against the simulated Jaco2 (sim/kinova_sim): the driver
 conformance test (tests/drivers/conformance.py, realtime: the arm does not
 wait, so jaco2d has no lockstep clock), the scenarios of jaco2_scenarios.py
-(kill, faults, stall, dead bus, a mute joint, the sign check, homing, the
-hand), all inside the private network namespace (tests/netns-run); and
+(armctld's OSC reaching three targets through jaco2d, kill, faults, stall,
+dead bus, a mute joint, the sign check, homing, the hand), all inside the private network namespace (tests/netns-run); and
 jaco2d's errors about its vendor library, which need no network."""
 import importlib.util
 import json
@@ -79,7 +79,7 @@ def test_conformance_on_simulated_arm():
         assert not any(e[3] in ("torque_timeout", "over_limit") for e in ev), ev
 
 
-SCENARIOS = ["kill", "faults", "stall", "dead", "mute", "sign", "home", "hand"]
+SCENARIOS = ["reach", "kill", "faults", "stall", "dead", "mute", "sign", "home", "hand"]
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS)
