@@ -522,7 +522,10 @@ static int run(drv *d)
         } else if (!d->arm.torque_mode) {
             if (now >= d->next_init_us) {
                 char err[400];
-                int rc = j2_arm_torque_init(&d->arm, err, sizeof err);
+                int rc;
+                /* DRIVER says POSITION while the init runs, TORQUE only after it */
+                set_mode(d, ARMLCM_DRIVER_STATUS_T_MODE_POSITION, ARMLCM_DRIVER_STATUS_T_CAUSE_NONE, now);
+                rc = j2_arm_torque_init(&d->arm, err, sizeof err);
                 if (rc == J2_ESTOP)
                     break;
                 if (rc != J2_OK) {

@@ -39,6 +39,10 @@ def _env():
     return env
 
 
+# --period-us 2500 (400 Hz) rather than the default 2000: the check that utime
+# advances by period_us per seq (2 %) needs every cycle to fit its period, and
+# on this shared 2-CPU machine (load 5-7) a 2 ms cycle with a 1.25-1.7 ms bus
+# wait has too little slack. The reach scenario runs the default 500 Hz.
 def test_conformance_on_simulated_arm():
     for p in (JACO2D, SIMLIB, BUILD / "bin" / "kinova_simd"):
         assert p.exists(), f"{p} not built; run make"
@@ -48,7 +52,7 @@ def test_conformance_on_simulated_arm():
         proc = subprocess.run(
             [str(REPO / "tests" / "netns-run"), sys.executable, str(REPO / "tests" / "drivers" / "conformance.py"),
              "--clock", "realtime", "--prefix", "J2CONF", "--", str(LAUNCHER), "--prefix", "J2CONF",
-             "--watchdog-ms", str(WATCHDOG_MS), "--quiet"],
+             "--watchdog-ms", str(WATCHDOG_MS), "--period-us", "2500", "--quiet"],
             capture_output=True, text=True, timeout=60, env=env, cwd=str(REPO))
         assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr}"
         result = json.loads(proc.stdout.strip().splitlines()[-1])
