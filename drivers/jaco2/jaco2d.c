@@ -80,6 +80,8 @@ typedef struct drv {
     int incomplete_run;               /* consecutive cycles without all six replies */
     int64_t bus_faults;
     int64_t last_torque_us;           /* when the newest torque packets were written (0: none) */
+    int64_t cycles_late, max_late_us; /* cycles that began a period or more after their deadline */
+    int64_t states_withheld;          /* cycles without a STATE: a joint silent > J2_MAX_STALE_CYCLES */
     int64_t stall_fallbacks;
     int64_t state_published;
     char last_err[400];
@@ -357,6 +359,8 @@ static int run_cycle(drv *d, int torque, const double *tau)
         d->seq++;
         d->utime = d->arm.sample_us > d->utime ? d->arm.sample_us : d->utime + 1;
         publish_state(d);
+    } else {
+        d->states_withheld++;
     }
     if (rc == 1)
         d->incomplete_run = 0;
@@ -414,7 +418,10 @@ static int move_to(drv *d, const double goal_rad[J2_NJOINTS], int settle_cycles)
         drain(d);
         for (int i = 0; i < J2_NJOINTS; i++) {
             double e = goal[i] - d->hold_deg[i];
-            d->hold_deg[i] += (float)(e > step ? step : e < -step ? -step : e);
+            if (fabs(e) <= step)
+                d->hold_deg[i] = (float)goal[i];   /* the last step lands exactly */
+            else
+                d->hold_deg[i] += (float)(e > 0 ? step : -step);
             at &= fabs(goal[i] - d->arm.pos_deg[i]) < J2_HOME_TOLERANCE_DEG && d->hold_deg[i] == (float)goal[i];
         }
         if (run_cycle(d, 0, NULL) != J2_OK)
@@ -491,6 +498,13 @@ static int run(drv *d)
         j2_sleep_until_us(next);
         drain(d);
         now = j2_now_us();
+        if (now - next > d->o.period_us) {
+            /* woken a whole period late: the machine did not run us (counted,
+             * so a test can tell a stalled process from a driver fault) */
+            d->cycles_late++;
+            if (now - next > d->max_late_us)
+                d->max_late_us = now - next;
+        }
         if (!g->have) {
             mode = ARMLCM_DRIVER_STATUS_T_MODE_SAFE;
             cause = ARMLCM_DRIVER_STATUS_T_CAUSE_NO_COMMAND;
@@ -581,14 +595,16 @@ static void write_stats(const drv *d, FILE *f)
             "\"replies_invalid\": %lld, \"replies_late\": %lld, \"replies_other\": %lld, "
             "\"error_reports\": %lld, \"errors_cleared\": %lld, \"api_errors\": %lld, \"slow_writes\": %lld, "
             "\"torque_inits\": %lld, \"torque_init_failures\": %lld, \"position_switches\": %lld, "
-            "\"torques_clamped\": %lld, \"bus_faults\": %lld, \"stall_fallbacks\": %lld, \"watchdog_trips\": %lld, \"errors\": [",
+            "\"torques_clamped\": %lld, \"bus_faults\": %lld, \"stall_fallbacks\": %lld, \"watchdog_trips\": %lld, "
+            "\"cycles_late\": %lld, \"max_late_us\": %lld, \"states_withheld\": %lld, \"errors\": [",
             (long long)b->exchanges, (long long)a->cycles, (long long)a->cycles_incomplete,
             (long long)d->state_published, (long long)b->missing, (long long)b->duplicate,
             (long long)b->unknown_addr, (long long)b->invalid, (long long)b->late, (long long)b->other,
             (long long)b->error_reports, (long long)a->clears_sent, (long long)b->api_errors,
             (long long)b->slow, (long long)a->torque_inits, (long long)a->torque_init_failures,
             (long long)a->position_switches, (long long)a->torques_clamped, (long long)d->bus_faults,
-            (long long)d->stall_fallbacks, (long long)d->trips);
+            (long long)d->stall_fallbacks, (long long)d->trips, (long long)d->cycles_late,
+            (long long)d->max_late_us, (long long)d->states_withheld);
     {
         int64_t from = a->nerr > J2_ERR_RING ? a->nerr - J2_ERR_RING : 0;
         static const char *const names[J2_NERR_NAMES] = J2_ERROR_NAMES;

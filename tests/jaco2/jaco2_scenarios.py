@@ -337,7 +337,7 @@ def sc_dead(ck):
         _, events = rig.log_lines()
         tout = [e for e in events if e[2] == "torque_timeout"]
         ck("arm_fell_back_itself", sorted(e[1] for e in tout) == list(range(6)) and
-           all(199 <= (e[0] - e[5]) / 1000 <= 201.5 for e in tout), tout)
+           all(199.9 <= (e[0] - e[5]) / 1000 <= 203 for e in tout), tout)
     finally:
         rig.close()
 

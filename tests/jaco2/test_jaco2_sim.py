@@ -43,21 +43,47 @@ def _env():
 # advances by period_us per seq (2 %) needs every cycle to fit its period, and
 # on this shared 2-CPU machine (load 5-7) a 2 ms cycle with a 1.25-1.7 ms bus
 # wait has too little slack. The reach scenario runs the default 500 Hz.
+# The timing checks a process stall breaks, whatever the driver does: STATE's
+# utime is the wall clock (CLOCK_MONOTONIC, as on hardware), so a driver the
+# machine does not run for tens of ms has fewer seqs than periods in that
+# window; a stalled kinova_simd is a silent bus, and jaco2d rightly withholds
+# STATEs then. Such a run is repeated once, and only when jaco2d's own
+# counters show it: woken 20 ms or more after a deadline (max_late_us) or
+# STATEs withheld for a silent bus (states_withheld); any other failure, or
+# a second one, fails.
+STALL_SENSITIVE = {"rate", "utime_matches_seq", "seq_few_gaps"}
+STALL_US = 20000
+
+
+def _conformance_run(tmp, attempt):
+    log = os.path.join(tmp, f"arm{attempt}.log")
+    stats = os.path.join(tmp, f"stats{attempt}.json")
+    env = dict(_env(), KSIM_ARGS=f"--log {log}")
+    proc = subprocess.run(
+        [str(REPO / "tests" / "netns-run"), sys.executable, str(REPO / "tests" / "drivers" / "conformance.py"),
+         "--clock", "realtime", "--prefix", "J2CONF", "--", str(LAUNCHER), "--prefix", "J2CONF",
+         "--watchdog-ms", str(WATCHDOG_MS), "--period-us", "2500", "--stats", stats, "--quiet"],
+        capture_output=True, text=True, timeout=60, env=env, cwd=str(REPO))
+    assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr}"
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    try:
+        st = json.loads(pathlib.Path(stats).read_text())
+    except (OSError, ValueError):
+        st = {}
+    return proc, result, log, st
+
+
 def test_conformance_on_simulated_arm():
     for p in (JACO2D, SIMLIB, BUILD / "bin" / "kinova_simd"):
         assert p.exists(), f"{p} not built; run make"
     with tempfile.TemporaryDirectory() as tmp:
-        log = os.path.join(tmp, "arm.log")
-        env = dict(_env(), KSIM_ARGS=f"--log {log}")
-        proc = subprocess.run(
-            [str(REPO / "tests" / "netns-run"), sys.executable, str(REPO / "tests" / "drivers" / "conformance.py"),
-             "--clock", "realtime", "--prefix", "J2CONF", "--", str(LAUNCHER), "--prefix", "J2CONF",
-             "--watchdog-ms", str(WATCHDOG_MS), "--period-us", "2500", "--quiet"],
-            capture_output=True, text=True, timeout=60, env=env, cwd=str(REPO))
-        assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr}"
-        result = json.loads(proc.stdout.strip().splitlines()[-1])
+        proc, result, log, st = _conformance_run(tmp, 0)
         failed = [c for c in result["checks"] if not c[1]]
-        assert not failed, (failed, result["driver_out"])
+        stalled = st.get("max_late_us", 0) >= STALL_US or st.get("states_withheld", 0) > 0
+        if failed and {c[0] for c in failed} <= STALL_SENSITIVE and stalled:
+            proc, result, log, st = _conformance_run(tmp, 1)   # the machine stalled jaco2d: once more
+            failed = [c for c in result["checks"] if not c[1]]
+        assert not failed, (failed, result["driver_out"], st)
         names = {c[0] for c in result["checks"]}
         assert names == EXPECTED, sorted(names ^ EXPECTED)
         assert result["driver_rc"] == 0 and proc.returncode == 0, proc.stderr
