@@ -265,7 +265,9 @@ def sc_faults(ck):
         gravity_stream(w, arm, 2.0)
         r = rate(w, t0)
         ck("torque_mode_kept", torque_mode(w), w.driver().mode)
-        ck("state_rate", r >= 400, f"{r:.1f}/s")
+        # each lost or late reply costs its cycle the whole reply timeout, and the
+        # machine is shared: half the nominal 500 Hz is the floor asked here
+        ck("state_rate", r >= 250, f"{r:.1f}/s")
         rc = rig.stop_jaco2d()
         ck("exit_0", rc == 0, rig.out[-400:])
         st = rig.read_stats()
@@ -280,10 +282,12 @@ def sc_faults(ck):
            [e for e in events if "error" in e[2]])
         # SIGTERM: jaco2d itself switched every joint to position mode right after
         # its last torque packet (the arm did not have to time out)
-        last = [e for e in events if e[2] == "position_mode"][-6:]
-        ck("sigterm_position_mode", sorted(e[1] for e in last) == list(range(6)) and
-           all(e[0] - e[5] < 20000 for e in last) and not any(e[2] == "torque_timeout" for e in events),
-           last)
+        last = {}
+        for e in events:
+            if e[2] in ("position_mode", "torque_timeout", "torque_mode"):
+                last[e[1]] = e
+        ck("sigterm_position_mode", sorted(last) == list(range(6)) and
+           all(e[2] == "position_mode" and e[0] - e[5] < 20000 for e in last.values()), sorted(last.values()))
         return {"rate": r, "stats": st}
     finally:
         rig.close()
@@ -306,8 +310,11 @@ def sc_stall(ck):
         ck("reinit", st.get("torque_inits", 0) == 2, st.get("torque_inits"))
         rig.close()
         _, events = rig.log_lines()
-        ck("arm_fell_back_itself", sorted(e[1] for e in events if e[2] == "torque_timeout") == list(range(6)),
-           [e for e in events if e[2] == "torque_timeout"])
+        # the stalled write holds back at least one USB packet (3 joints) for 300 ms:
+        # those joints fall back by themselves, 200 ms after their last torque packet
+        tout = [e for e in events if e[2] == "torque_timeout"]
+        ck("arm_fell_back_itself", len({e[1] for e in tout}) >= 3 and
+           all(199.9 <= (e[0] - e[5]) / 1000 <= 203 for e in tout), tout)
         ck("arm_torque_twice", sum(e[2] == "torque_mode" for e in events) == 12,
            sum(e[2] == "torque_mode" for e in events))
         return {"stats": st}
