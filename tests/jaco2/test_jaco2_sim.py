@@ -50,8 +50,9 @@ def _env():
 # STATEs then. Such a run is repeated once, and only when jaco2d's own
 # counters show it: woken 20 ms or more after a deadline (max_late_us) or
 # STATEs withheld for a silent bus (states_withheld); any other failure, or
-# a second one, fails.
-STALL_SENSITIVE = {"rate", "utime_matches_seq", "seq_few_gaps"}
+# a second one, fails. (watchdog_trip_time too: a trip is as late as the
+# machine lets jaco2d run.)
+STALL_SENSITIVE = {"rate", "utime_matches_seq", "seq_few_gaps", "watchdog_trip_time"}
 STALL_US = 20000
 
 
@@ -112,15 +113,23 @@ def test_conformance_on_simulated_arm():
 SCENARIOS = ["reach", "kill", "faults", "stall", "dead", "mute", "sign", "home", "hand"]
 
 
-@pytest.mark.parametrize("scenario", SCENARIOS)
-def test_scenario(scenario):
+def _scenario(scenario):
     proc = subprocess.run([str(REPO / "tests" / "netns-run"), sys.executable,
                            str(REPO / "tests" / "jaco2" / "jaco2_scenarios.py"), scenario],
                           capture_output=True, text=True, timeout=60, env=_env(), cwd=str(REPO))
     assert proc.stdout.strip(), f"no output; rc={proc.returncode} stderr={proc.stderr[-2000:]}"
     result = json.loads(proc.stdout.strip().splitlines()[-1])
-    failed = [c for c in result["checks"] if not c[1]]
-    assert result["checks"] and not failed, failed
+    return proc, result, [c for c in result["checks"] if not c[1]]
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_scenario(scenario):
+    proc, result, failed = _scenario(scenario)
+    if failed and result.get("max_late_us", 0) >= STALL_US:
+        # jaco2d's own counters say the machine left it unscheduled for 20 ms or
+        # more (the scenarios' timing is then the machine's): once more
+        proc, result, failed = _scenario(scenario)
+    assert result["checks"] and not failed, (failed, result.get("max_late_us"))
     assert proc.returncode == 0, proc.stderr[-2000:]
 
 
