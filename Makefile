@@ -76,9 +76,14 @@ export ARMCTL_BUILD := $(abspath $(BUILD))
 .PHONY: all test demo bench embedded install sanitize fuzz deps clean _all _test _demo _bench
 .DEFAULT_GOAL := all
 
+# Builds run JOBS-wide (default: every CPU); `make bench` stays serial so no
+# benchmark shares the machine with another. Tests themselves run one at a
+# time (tests/run-all), whatever JOBS is.
+JOBS ?= $(shell nproc 2>/dev/null || echo 1)
+
 all test demo bench embedded install sanitize fuzz:
 	@tools/deps/install.sh
-	@$(MAKE) --no-print-directory _$@
+	@$(MAKE) --no-print-directory $(if $(filter bench,$@),-j1,-j$(JOBS)) _$@
 
 deps:
 	@tools/deps/install.sh
@@ -94,7 +99,7 @@ include $(FRAGMENTS)
 _all: $$(ALL_TARGETS) $$(UNIT_TESTS) $$(PYTEST_DEPS)
 
 _test: _all
-	@tests/run-all $(UNIT_TESTS)
+	+@tests/run-all $(UNIT_TESTS)   # + : its `make _sanitize` / `_fuzz-smoke` share the jobserver
 
 _bench: $$(BENCH_RUNS)
 
