@@ -117,7 +117,8 @@ typedef struct armctld_arm {
  * (not found / not loadable / codegen failed) or ARMCTL_EINVAL (descriptor
  * fails its checks), err says which. */
 int armctld_arm_load(armctld_arm *a, const char *spec, char *err, size_t errlen);
-/* Check a descriptor's sanity (ndof, nframes, ee_frame, arrays, functions). */
+/* Check a descriptor: its ABI (abi_version / struct_size against this build's model.h,
+ * before any other field is read), then its sanity (ndof, nframes, ee_frame, arrays, functions). */
 int armctld_arm_check(const armctl_model *m, char *err, size_t errlen);
 void armctld_arm_close(armctld_arm *a);
 

@@ -44,9 +44,14 @@ static int ends_with(const char *s, const char *tail)
 
 int armctld_arm_check(const armctl_model *m, char *err, size_t errlen)
 {
-    /* ABI: when model.h gains abi_version / struct_size as its first fields,
-     * this is the one line to add here:
-     *   if (m->abi_version != ARMCTL_MODEL_ABI_VERSION || m->struct_size != sizeof *m) EFAIL(...); */
+    /* ABI first: abi_version and struct_size are the only fields a loader
+     * may read before it knows the layout (model.h); a descriptor compiled
+     * against another model.h is refused before anything else is read. */
+    if (!armctl_model_abi_ok(m))
+        EFAIL("descriptor compiled against another armctl_model ABI: version %d, struct_size %d "
+              "bytes; this armctld expects version %d, %d bytes (core/include/armctl/model.h): "
+              "regenerate the arm (make, or clear its armctl.arms cache entry)",
+              m->abi_version, m->struct_size, ARMCTL_MODEL_ABI_VERSION, (int)sizeof(armctl_model));
     if (!m->name || !m->source || !m->source_hash)
         EFAIL("descriptor without name, source or source_hash");
     if (m->ndof < 1 || m->ndof > ARMCTL_NMAX)
@@ -95,6 +100,13 @@ static int open_so(armctld_arm *a, const char *so, const char *name, char *err, 
     if (!a->m) {
         snprintf(err, errlen, "%s has no descriptor %s (not a generated arm?)", so, sym);
         return ARMCTL_EIO;
+    }
+    /* the ABI before the name: name is read only from a layout known to be ours */
+    if (!armctl_model_abi_ok(a->m)) {
+        char sub[ARMCTLD_ERRLEN];
+        armctld_arm_check(a->m, sub, sizeof sub);
+        snprintf(err, errlen, "%s: %s: %s", so, sym, sub);
+        return ARMCTL_EINVAL;
     }
     if (strcmp(a->m->name ? a->m->name : "", name)) {
         snprintf(err, errlen, "%s: descriptor %s names arm '%s'", so, sym, a->m->name ? a->m->name : "");

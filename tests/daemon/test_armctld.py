@@ -190,3 +190,64 @@ def test_sched_fifo_not_permitted_is_a_warning():
     assert p.returncode == 0, p.stderr
     assert "warning: SCHED_FIFO 10 not permitted" in p.stderr, p.stderr
     assert "exit after" in p.stderr
+
+
+def _arm_against_header(tmp_path, edit, tag):
+    """libur5.so of the generated ur5.c compiled against a copy of model.h changed by edit
+    (what a stale or foreign build of an arm holds), in its own directory."""
+    header = (REPO / "core" / "include" / "armctl" / "model.h").read_text()
+    changed = edit(header)
+    assert changed != header
+    inc = tmp_path / ("inc_" + tag) / "armctl"
+    inc.mkdir(parents=True)
+    (inc / "model.h").write_text(changed)
+    out = tmp_path / tag
+    out.mkdir()
+    so = out / "libur5.so"
+    subprocess.run(["cc", "-std=c99", "-O0", "-fPIC", "-shared", "-I", str(inc.parent),
+                    "-I", str(BUILD / "arms" / "ur5"), "-o", str(so), str(BUILD / "arms" / "ur5" / "ur5.c"),
+                    "-lm"], check=True, timeout=120)
+    return so
+
+
+def _bump(text):
+    old = "#define ARMCTL_MODEL_ABI_VERSION 1\n"
+    assert old in text
+    return text.replace(old, "#define ARMCTL_MODEL_ABI_VERSION 7\n")
+
+
+def _grow(text):
+    # same version, a field added at the end (what forgetting the bump looks like)
+    return text.replace("\n} armctl_model;", "\n    double added_later;\n} armctl_model;", 1)
+
+
+@pytest.mark.parametrize("tag,edit,says", [
+    ("bumped", _bump, "version 7, struct_size"),
+    ("grown", _grow, "expects version 1"),
+])
+def test_descriptor_of_another_abi_is_refused(tmp_path, tag, edit, says):
+    """The dlopen loader checks abi_version / struct_size before reading anything else."""
+    import ctypes
+    so = _arm_against_header(tmp_path, edit, tag)
+    p = armctld("--arm", str(so), "--lcm-url", "memq://", "--duration", "0.02")
+    assert p.returncode == 2, p.stderr
+    assert "another armctl_model ABI" in p.stderr and says in p.stderr and "ur5_model" in p.stderr, p.stderr
+    # the numbers it names are the library's own and this build's
+    lib = ctypes.CDLL(str(so))
+    ver, size = (ctypes.c_int * 2).in_dll(lib, "ur5_model")
+    assert f"version {ver}, struct_size {size} bytes" in p.stderr, (ver, size, p.stderr)
+    subprocess.run(["cc", "-x", "c", "-std=c99", "-I", str(REPO / "core" / "include"), "-o",
+                         str(tmp_path / "sz"), "-"], input='#include <stdio.h>\n#include "armctl/model.h"\n'
+                        'int main(void){printf("%d", (int)sizeof(armctl_model));return 0;}\n', text=True,
+                        check=True, capture_output=True)
+    ours = subprocess.run([str(tmp_path / "sz")], capture_output=True, text=True, check=True).stdout
+    assert f"expects version 1, {ours} bytes" in p.stderr, p.stderr
+    assert (tag == "grown") == (int(ours) != size) and (tag == "bumped") == (ver == 7)
+
+
+def test_descriptor_of_this_abi_loads(tmp_path):
+    """The same build route with this model.h unchanged loads: the refusal above is the ABI's."""
+    so = _arm_against_header(tmp_path, lambda t: t + "\n", "same")
+    p = armctld("--arm", str(so), "--lcm-url", "memq://", "--duration", "0.02")
+    assert p.returncode == 0, p.stderr
+    assert "ur5 (6 joints" in p.stderr
