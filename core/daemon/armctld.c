@@ -109,7 +109,8 @@ int main(int argc, char **argv)
     if (!d->cfg.quiet)
         fprintf(stderr, "armctld: %s (%d joints, %d frames) from %s, controller %s, %s clock at %g Hz, "
                 "channels %s_*\n", d->m->name, d->n, d->m->nframes, d->arm.so_path,
-                d->controller == ARMCTLD_OSC ? "osc" : d->controller == ARMCTLD_JOINT ? "joint" : "floating",
+                d->controller == ARMCTLD_OSC ? "osc" : d->controller == ARMCTLD_JOINT ? "joint" :
+                d->controller == ARMCTLD_SLIDING ? "sliding" : "floating",
                 d->cfg.lockstep ? "lockstep" : "realtime", d->cfg.rate_hz, d->cfg.prefix);
     armctld_io_publish_info(d, 0);
     armctld_io_publish_status(d, 0, armctld_wall_us());

@@ -24,10 +24,12 @@
 
 #include <lcm/lcm.h>
 
+#include "armctl/avoid.h"
 #include "armctl/joint.h"
 #include "armctl/model.h"
 #include "armctl/osc.h"
 #include "armctl/path.h"
+#include "armctl/sliding.h"
 #include "armlcm_arm_info_t.h"
 #include "msg_check.h"
 
@@ -48,7 +50,7 @@
 /* ---- configuration (daemon_config.c, daemon_cli.c) ------------------------- */
 typedef struct armctld_config {
     char arm[1024];            /* --arm: NAME, MODEL_FILE or libNAME.so */
-    int controller;            /* ARMCTLD_OSC (default), _JOINT, _FLOATING */
+    int controller;            /* ARMCTLD_OSC (default), _JOINT, _SLIDING, _FLOATING */
     char prefix[ARMCTLD_PREFIX_MAX]; /* "" = the arm name in capitals */
     int lockstep;              /* --clock lockstep */
     double rate_hz;            /* control rate (realtime), 1000 */
@@ -65,6 +67,14 @@ typedef struct armctld_config {
     double rest_q[ARMCTL_NMAX];
     int rest_mask[ARMCTL_NMAX];
     double joint_kp, joint_kv; /* Joint: 100, 20 */
+    double sliding_kd, sliding_lambda;  /* Sliding: 160, 30 (see sliding_inertia) */
+    int sliding_inertia;       /* 1 (default): kd s applied as (kd / rho(M)) M s; 0: kd s as abr_control */
+    /* avoidance (OSC only; CLI / config, gains_t has no fields for them) */
+    double obst_threshold, obst_gain, obst_max;  /* AvoidObstacles: 0.2 m, 20, 500 N.m */
+    int obst_null;             /* 1: through the OSC's null space; 0 (default): added to its torque */
+    int joint_limits;          /* AvoidJointLimits in the OSC's null space (model limits), default off */
+    double joint_limits_tau;   /* its max_torque, N.m, 10 */
+    int joint_limits_gradient; /* its gradient option, default off */
     int ctrlr_dof[6];          /* task DOF a TARGET / PATH may control: all six */
     /* safety */
     int tau_max_n;             /* 0: the model's limits; 1: one value for all; else per joint */
@@ -173,6 +183,9 @@ typedef struct armctld {
     armctl_joint joint;
     armctl_floating floating;
     armctl_null null_damping, null_rest;
+    armctl_sliding sliding_cart, sliding_joint;   /* Cartesian (task target) and joint-space */
+    armctl_null null_obst, null_limits;           /* AvoidObstacles (fed by OBSTACLES), AvoidJointLimits */
+    double obst_u[ARMCTL_NMAX];                   /* AvoidObstacles' torque of this tick */
     void *ws;                  /* controller workspaces */
     double *nwork;             /* standalone null-space work (ndof x ndof) */
     int controller;            /* active ARMCTLD_* */
@@ -239,6 +252,8 @@ typedef struct armctld {
 int armctld_ctrl_init(armctld *d, char *err, size_t errlen);
 /* Re-initialise the controllers from gains g (already checked) without allocating. */
 int armctld_ctrl_set_gains(armctld *d, const armlcm_gains_t *g);
+/* Replace AvoidObstacles' spheres with o's (already checked); the old list is kept on failure. */
+int armctld_ctrl_set_obstacles(armctld *d, const armlcm_obstacles_t *o);
 /* Whether the active controller can use a TARGET of this kind / a PATH. */
 int armctld_ctrl_accepts(const armctld *d, int kind);
 /* Make t the active target (cancels a path); returns ARMCTL_OK or a status with *reason. */

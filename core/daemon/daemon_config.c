@@ -30,6 +30,17 @@ void armctld_config_default(armctld_config *c)
     c->null_damping_kv = 10;
     c->joint_kp = 100;
     c->joint_kv = 20;
+    /* abr_control's Sliding gains, applied inertia-weighted (daemon_ctrl.c:
+     * a scalar kd on a UR5 at a 1 ms step is unstable or does not reach) */
+    c->sliding_kd = 160;
+    c->sliding_lambda = 30;
+    c->sliding_inertia = 1;
+    /* abr_control's AvoidObstacles threshold and maximum; gain 20 as
+     * test_closedloop2 (abr's 1 barely bends a UR5 reach at kp 100) */
+    c->obst_threshold = 0.2;
+    c->obst_gain = 20;
+    c->obst_max = 500;
+    c->joint_limits_tau = 10;
     for (int i = 0; i < 6; i++)
         c->ctrlr_dof[i] = 1;
     c->tau_rate_max = 20000;
@@ -83,7 +94,8 @@ static int list(const char *s, double *out, int cap)
 
 int armctld_config_is_flag(const char *name)
 {
-    return !strcmp(name, "quiet") || !strcmp(name, "mlock");
+    return !strcmp(name, "quiet") || !strcmp(name, "mlock") || !strcmp(name, "joint-limits") ||
+           !strcmp(name, "joint-limits-gradient") || !strcmp(name, "obstacles-in-null-space");
 }
 
 /* A non-negative finite gain. */
@@ -109,8 +121,14 @@ int armctld_config_set(armctld_config *c, const char *name, const char *v, char 
         }
         if (!strcmp(name, "quiet"))
             c->quiet = on;
-        else
+        else if (!strcmp(name, "mlock"))
             c->mlock = on;
+        else if (!strcmp(name, "joint-limits"))
+            c->joint_limits = on;
+        else if (!strcmp(name, "joint-limits-gradient"))
+            c->joint_limits_gradient = on;
+        else
+            c->obst_null = on;
         return ARMCTL_OK;
     }
     if (!v)
@@ -127,10 +145,9 @@ int armctld_config_set(armctld_config *c, const char *name, const char *v, char 
         else if (!strcmp(v, "floating"))
             c->controller = ARMCTLD_FLOATING;
         else if (!strcmp(v, "sliding"))
-            FAIL("--controller sliding: not supported yet (ENOTSUP: the core has no Sliding "
-                 "controller; use osc, joint or floating)");
+            c->controller = ARMCTLD_SLIDING;
         else
-            FAIL("--controller must be osc, joint or floating, not '%s'", v);
+            FAIL("--controller must be osc, joint, sliding or floating, not '%s'", v);
     } else if (!strcmp(name, "prefix")) {
         size_t k, len = strlen(v);
         if (len == 0 || len >= sizeof c->prefix)
@@ -205,6 +222,27 @@ int armctld_config_set(armctld_config *c, const char *name, const char *v, char 
         return gain(name, v, &c->joint_kp, err, errlen);
     } else if (!strcmp(name, "joint-kv")) {
         return gain(name, v, &c->joint_kv, err, errlen);
+    } else if (!strcmp(name, "sliding-kd")) {
+        return gain(name, v, &c->sliding_kd, err, errlen);
+    } else if (!strcmp(name, "sliding-lambda")) {
+        return gain(name, v, &c->sliding_lambda, err, errlen);
+    } else if (!strcmp(name, "sliding-damping")) {
+        if (!strcmp(v, "inertia"))
+            c->sliding_inertia = 1;
+        else if (!strcmp(v, "scalar"))
+            c->sliding_inertia = 0;
+        else
+            FAIL("--sliding-damping must be inertia or scalar, not '%s'", v);
+    } else if (!strcmp(name, "obstacle-threshold")) {
+        if (!num(v, &x) || !(x > 0))
+            FAIL("--obstacle-threshold: '%s' is not a distance > 0 (m)", v);
+        c->obst_threshold = x;
+    } else if (!strcmp(name, "obstacle-gain")) {
+        return gain(name, v, &c->obst_gain, err, errlen);
+    } else if (!strcmp(name, "obstacle-max")) {
+        return gain(name, v, &c->obst_max, err, errlen);
+    } else if (!strcmp(name, "joint-limits-tau")) {
+        return gain(name, v, &c->joint_limits_tau, err, errlen);
     } else if (!strcmp(name, "ctrlr-dof")) {
         static const char axes[] = "xyzabg";
         int dof[6] = {0, 0, 0, 0, 0, 0}, any = 0;

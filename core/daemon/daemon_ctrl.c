@@ -9,6 +9,25 @@
  * nothing. Two path slots: a new PATH is planned into the spare one, so a
  * request that fails to plan leaves the path being followed untouched.
  *
+ * Sliding takes either target: a task TARGET (position only, ctrlr_dof xyz)
+ * runs its Cartesian mode, a joint TARGET its joint-space mode. Its kd acts
+ * on s, whose lightest direction on a UR5 is the last link's 1.3e-4 kg m^2:
+ * a scalar kd = 160 there gives kd dt / m = 1230 per 1 ms step, an explicit
+ * step's instability (the controllers engineer's finding, test_closedloop2);
+ * a scalar kd small enough for that direction (< 0.13) leaves the heavy
+ * joints' s to decay at kd / 2.4 kg m^2 = 0.05 /s, so nothing reaches. The
+ * daemon therefore applies kd by default as (kd / rho) M s, rho = max row
+ * sum of |M| >= lambda_max(M): still positive definite (Slotine & Li's
+ * proof holds for any K_D(q) > 0), at most kd in every direction, and every
+ * direction of s decays at kd / rho (UR5 at rest 55 /s with kd 160, kd dt
+ * / rho = 0.05: stable). --sliding-damping scalar restores abr_control's kd s.
+ *
+ * Avoidance (OSC only): AvoidJointLimits runs in the OSC's null space;
+ * AvoidObstacles (fed by OBSTACLES) is added to the OSC's torque by default,
+ * as abr_control's examples add it: through the task's null space it could
+ * not move the controlled point off a straight way through a sphere
+ * (test_closedloop2's finding); --obstacles-in-null-space projects it.
+ *
  * Orientation: the OSC takes Euler 'rxyz' targets; TARGET and PATH give
  * quaternions or Euler angles under any axis code, converted here once per
  * message (targets) or per tick from the planner's SLERPed quaternion (paths). */
@@ -45,6 +64,10 @@ static void osc_config(armctld *d, const armlcm_gains_t *g, const int dof[6], ar
         oc->null_controllers[oc->n_null++] = &d->null_damping;
     if (g->null_rest_kp > 0)
         oc->null_controllers[oc->n_null++] = &d->null_rest;
+    if (d->cfg.joint_limits)
+        oc->null_controllers[oc->n_null++] = &d->null_limits;
+    if (d->cfg.obst_null)
+        oc->null_controllers[oc->n_null++] = &d->null_obst;
 }
 
 static size_t osc_size(const armctld *d)
@@ -55,6 +78,32 @@ static size_t osc_size(const armctld *d)
 static size_t joint_size(const armctld *d)
 {
     return ALIGN8(armctl_joint_worksize(d->m));
+}
+
+static size_t sliding_size(const armctld *d)
+{
+    return ALIGN8(armctl_sliding_worksize(d->m));
+}
+
+static size_t floating_size(const armctld *d)
+{
+    return ALIGN8(armctl_floating_worksize(d->m));
+}
+
+/* Offsets of each controller's workspace in d->ws, in this order. */
+enum { WS_OSC, WS_JOINT, WS_FLOATING, WS_SLIDING_CART, WS_SLIDING_JOINT, WS_OBST, WS_END };
+
+static size_t ws_offset(const armctld *d, int which)
+{
+    size_t sz[WS_END], off = 0;
+    sz[WS_OSC] = osc_size(d);
+    sz[WS_JOINT] = joint_size(d);
+    sz[WS_FLOATING] = floating_size(d);
+    sz[WS_SLIDING_CART] = sz[WS_SLIDING_JOINT] = sliding_size(d);
+    sz[WS_OBST] = ALIGN8(armctl_null_obstacles_worksize(d->m));
+    for (int k = 0; k < which; k++)
+        off += sz[k];
+    return off;
 }
 
 static int init_osc(armctld *d, const int dof[6])
@@ -70,6 +119,7 @@ int armctld_ctrl_set_gains(armctld *d, const armlcm_gains_t *g)
     int rc, mask[ARMCTL_NMAX];
     armctl_joint_config jc;
     armctl_floating_config fc;
+    armctl_sliding_config sc;
     unsigned char *ws = d->ws;
     int dof[6];
     for (int i = 0; i < d->n; i++)
@@ -88,12 +138,63 @@ int armctld_ctrl_set_gains(armctld *d, const armlcm_gains_t *g)
     armctl_joint_config_default(&jc);
     jc.kp = g->joint_kp;
     jc.kv = g->joint_kv;
-    rc = armctl_joint_init(&d->joint, d->m, &jc, ws + osc_size(d), joint_size(d));
+    rc = armctl_joint_init(&d->joint, d->m, &jc, ws + ws_offset(d, WS_JOINT), joint_size(d));
     if (rc)
         return rc;
     armctl_floating_config_default(&fc);
-    return armctl_floating_init(&d->floating, d->m, &fc, ws + osc_size(d) + joint_size(d),
-                                ALIGN8(armctl_floating_worksize(d->m)));
+    rc = armctl_floating_init(&d->floating, d->m, &fc, ws + ws_offset(d, WS_FLOATING), floating_size(d));
+    if (rc)
+        return rc;
+    armctl_sliding_config_default(&sc);
+    sc.kd = d->cfg.sliding_inertia ? 0.0 : g->sliding_kd;   /* inertia-weighted: applied in compute */
+    sc.lamb = g->sliding_lambda;
+    sc.cartesian = 1;
+    rc = armctl_sliding_init(&d->sliding_cart, d->m, &sc, ws + ws_offset(d, WS_SLIDING_CART), sliding_size(d));
+    if (rc)
+        return rc;
+    sc.cartesian = 0;
+    return armctl_sliding_init(&d->sliding_joint, d->m, &sc, ws + ws_offset(d, WS_SLIDING_JOINT),
+                               sliding_size(d));
+}
+
+/* The avoidance controllers, once (AvoidObstacles' init clears its list):
+ * before the first armctld_ctrl_set_gains, which puts them in the OSC. */
+static int init_avoid(armctld *d, char *err, size_t errlen)
+{
+    const armctld_config *c = &d->cfg;
+    double tau[ARMCTL_NMAX];
+    int grad[ARMCTL_NMAX], rc;
+    for (int i = 0; i < d->n; i++) {
+        tau[i] = c->joint_limits_tau;
+        grad[i] = c->joint_limits_gradient ? 1 : 0;
+    }
+    rc = armctl_null_limits_init(&d->null_limits, d->m, NULL, NULL, tau, NULL, grad);
+    if (rc) {
+        snprintf(err, errlen, "AvoidJointLimits for %s: %s (%s)", d->m->name, armctl_strerror(rc),
+                 d->null_limits.err_arg ? d->null_limits.err_arg : "?");
+        return rc;
+    }
+    rc = armctl_null_obstacles_init(&d->null_obst, d->m, c->obst_threshold, c->obst_gain, c->obst_max, 1,
+                                    (unsigned char *)d->ws + ws_offset(d, WS_OBST),
+                                    ALIGN8(armctl_null_obstacles_worksize(d->m)));
+    if (rc) {
+        snprintf(err, errlen, "AvoidObstacles for %s: %s (%s)", d->m->name, armctl_strerror(rc),
+                 d->null_obst.err_arg ? d->null_obst.err_arg : "?");
+        return rc;
+    }
+    return ARMCTL_OK;
+}
+
+int armctld_ctrl_set_obstacles(armctld *d, const armlcm_obstacles_t *o)
+{
+    double rows[4 * ARMCTL_MAX_OBSTACLES];
+    if (o->n < 0 || o->n > ARMCTL_MAX_OBSTACLES)
+        return ARMCTL_ESIZE;
+    for (int k = 0; k < o->n; k++) {
+        memcpy(rows + 4 * k, o->center[k], sizeof(double) * 3);
+        rows[4 * k + 3] = o->radius[k];
+    }
+    return armctl_null_obstacles_set(&d->null_obst, rows, o->n);
 }
 
 int armctld_ctrl_init(armctld *d, char *err, size_t errlen)
@@ -101,7 +202,7 @@ int armctld_ctrl_init(armctld *d, char *err, size_t errlen)
     const armctld_config *c = &d->cfg;
     armlcm_gains_t *g = &d->gains;
     armctl_path_pos_profile big;
-    size_t ws = osc_size(d) + joint_size(d) + ALIGN8(armctl_floating_worksize(d->m));
+    size_t ws = ws_offset(d, WS_END);
     int rc;
     if (posix_memalign(&d->ws, 8, ws))
         d->ws = NULL;
@@ -146,8 +247,8 @@ int armctld_ctrl_init(armctld *d, char *err, size_t errlen)
     }
     g->joint_kp = c->joint_kp;
     g->joint_kv = c->joint_kv;
-    g->sliding_kd = 160;     /* abr_control's defaults; no Sliding controller yet */
-    g->sliding_lambda = 30;
+    g->sliding_kd = c->sliding_kd;
+    g->sliding_lambda = c->sliding_lambda;
     /* the OSC starts with the position DOF the daemon may control (or all it may) */
     {
         int dof[6], any = 0;
@@ -159,11 +260,15 @@ int armctld_ctrl_init(armctld *d, char *err, size_t errlen)
             memcpy(dof, c->ctrlr_dof, sizeof dof);
         memcpy(d->osc_cfg.ctrlr_dof, dof, sizeof dof);
     }
+    rc = init_avoid(d, err, errlen);
+    if (rc)
+        return rc;
     rc = armctld_ctrl_set_gains(d, g);
     if (rc) {
         snprintf(err, errlen, "the configured gains do not make a controller for %s: %s (%s)",
                  d->m->name, armctl_strerror(rc),
-                 d->osc.err_arg ? d->osc.err_arg : d->joint.err_arg ? d->joint.err_arg : "?");
+                 d->osc.err_arg ? d->osc.err_arg : d->joint.err_arg ? d->joint.err_arg :
+                 d->sliding_cart.err_arg ? d->sliding_cart.err_arg : "?");
         return rc;
     }
     d->controller = c->controller;
@@ -187,6 +292,8 @@ int armctld_ctrl_accepts(const armctld *d, int kind)
         return kind == ARMLCM_TARGET_T_KIND_TASK;
     if (d->controller == ARMCTLD_JOINT)
         return kind == ARMLCM_TARGET_T_KIND_JOINT;
+    if (d->controller == ARMCTLD_SLIDING)
+        return kind == ARMLCM_TARGET_T_KIND_TASK || kind == ARMLCM_TARGET_T_KIND_JOINT;
     return 0;   /* Floating takes no target */
 }
 
@@ -216,6 +323,8 @@ static int mask_ok(const armctld *d, const int dof[6])
             return 0;
         k += dof[i] != 0;
     }
+    if (d->controller == ARMCTLD_SLIDING)   /* Cartesian Sliding: the 3-D position, nothing else */
+        return dof[0] && dof[1] && dof[2] && !dof[3] && !dof[4] && !dof[5];
     return k >= 1 && k <= d->n;
 }
 
@@ -293,8 +402,8 @@ int armctld_ctrl_set_path(armctld *d, const armlcm_path_request_t *r, int64_t no
     armctld_target nt;
     int rc;
     *reason = ARMCTL_MSG_INVALID;
-    if (d->controller != ARMCTLD_OSC)
-        return ARMCTL_EINVAL;
+    if (d->controller != ARMCTLD_OSC && d->controller != ARMCTLD_SLIDING)
+        return ARMCTL_EINVAL;   /* Sliding: position-only paths (mask_ok) */
     memset(&nt, 0, sizeof nt);
     nt.kind = ARMLCM_TARGET_T_KIND_TASK;
     for (int i = 0; i < 6; i++)
@@ -369,7 +478,7 @@ int armctld_ctrl_switch(armctld *d, int controller)
     d->path_step = d->path_steps = 0;
     armctl_osc_reset_integrator(&d->osc);
     /* the new controller holds where the arm is: no jump in the set point */
-    if (d->have_state && controller == ARMCTLD_JOINT) {
+    if (d->have_state && (controller == ARMCTLD_JOINT || controller == ARMCTLD_SLIDING)) {
         nt.kind = ARMLCM_TARGET_T_KIND_JOINT;
         memcpy(nt.q, d->state.q, sizeof(double) * (size_t)d->n);
     } else if (d->have_state && controller == ARMCTLD_OSC) {
@@ -423,6 +532,31 @@ void armctld_ctrl_track(armctld *d)
     }
 }
 
+/* The inertia-weighted surface gain: u -= (kd / rho) M s, rho = max_i sum_j
+ * |M_ij| >= lambda_max(M) (Gershgorin), M the step's own (with armature). */
+static void sliding_damp(armctld *d, const armctl_sliding *sl)
+{
+    const int n = d->n;
+    const double *M = sl->M, *s = armctl_sliding_s(sl);
+    double rho = 0, k;
+    for (int i = 0; i < n; i++) {
+        double r = 0;
+        for (int j = 0; j < n; j++)
+            r += fabs(M[i * n + j]);
+        if (r > rho)
+            rho = r;
+    }
+    if (!(rho > 0))
+        return;   /* M is positive definite; a NaN shows as a non-finite u */
+    k = d->gains.sliding_kd / rho;
+    for (int i = 0; i < n; i++) {
+        double ms = 0;
+        for (int j = 0; j < n; j++)
+            ms += M[i * n + j] * s[j];
+        d->u[i] -= k * ms;
+    }
+}
+
 int armctld_ctrl_compute(armctld *d, int64_t now_us)
 {
     const double *q = d->state.q, *dq = d->state.dq;
@@ -459,9 +593,22 @@ int armctld_ctrl_compute(armctld *d, int64_t now_us)
     if (d->mode == ARMLCM_STATUS_T_MODE_RUNNING && t->kind == ARMLCM_TARGET_T_KIND_TASK &&
         d->controller == ARMCTLD_OSC) {
         rc = armctl_osc_generate(&d->osc, q, dq, xt, xd, t->frame, t->offset, d->u);
+        if (!rc && d->null_obst.obst.n_obstacles > 0 && !d->cfg.obst_null) {
+            rc = armctl_null_generate(&d->null_obst, q, dq, d->osc.M, d->obst_u, NULL);
+            for (int i = 0; !rc && i < d->n; i++)
+                d->u[i] += d->obst_u[i];
+        }
     } else if (d->mode == ARMLCM_STATUS_T_MODE_RUNNING && t->kind == ARMLCM_TARGET_T_KIND_JOINT &&
                d->controller == ARMCTLD_JOINT) {
         rc = armctl_joint_generate(&d->joint, q, dq, t->q, t->dq, d->u);
+    } else if (d->mode == ARMLCM_STATUS_T_MODE_RUNNING && t->kind && d->controller == ARMCTLD_SLIDING) {
+        armctl_sliding *sl = t->kind == ARMLCM_TARGET_T_KIND_TASK ? &d->sliding_cart : &d->sliding_joint;
+        if (t->kind == ARMLCM_TARGET_T_KIND_TASK)
+            rc = armctl_sliding_generate(sl, q, dq, xt, xd, NULL, t->frame, t->offset, d->u);
+        else
+            rc = armctl_sliding_generate(sl, q, dq, t->q, t->dq, NULL, 0, NULL, d->u);
+        if (!rc && d->cfg.sliding_inertia)
+            sliding_damp(d, sl);
     } else {
         /* IDLE: gravity compensation plus the Damping task's damping */
         double ud[ARMCTL_NMAX];

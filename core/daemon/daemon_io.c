@@ -164,15 +164,16 @@ static void on_gains(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armctld *d = user;
     armlcm_gains_t g, old = d->gains;
     int reason = 0;
-    double all[9];
+    double all[11];
     (void)ch;
     if (armctl_msg_decode_gains(rb->data, rb->data_size, &g, &reason) ||
         armctl_msg_check_gains(&g, d->n, &reason))
         goto reject;
     all[0] = g.kp; all[1] = g.ko; all[2] = g.kv; all[3] = g.ki; all[4] = g.null_damping_kv;
     all[5] = g.null_rest_kp; all[6] = g.null_rest_kv; all[7] = g.joint_kp; all[8] = g.joint_kv;
+    all[9] = g.sliding_kd; all[10] = g.sliding_lambda;
     reason = ARMCTL_MSG_RANGE;
-    if (over(all, 9, ABSURD_GAIN) || over(g.rest_q, d->n, ABSURD_Q))
+    if (over(all, 11, ABSURD_GAIN) || over(g.rest_q, d->n, ABSURD_Q))
         goto reject;
     reason = ARMCTL_MSG_ORDER;
     if (!client_order_ok(g.seq, d->gains_seq))
@@ -225,6 +226,9 @@ static void on_obstacles(const lcm_recv_buf_t *rb, const char *ch, void *user)
             goto reject;
     reason = ARMCTL_MSG_ORDER;
     if (!client_order_ok(o.seq, d->obstacles_seq))
+        goto reject;
+    reason = ARMCTL_MSG_INVALID;
+    if (armctld_ctrl_set_obstacles(d, &o))
         goto reject;
     d->obstacles = o;
     d->obstacles_seq = o.seq;

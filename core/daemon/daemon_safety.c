@@ -185,10 +185,6 @@ int armctld_safety_control(armctld *d, const armlcm_control_t *c, int64_t now_us
         d->status_now = 1;
         break;
     case ARMLCM_CONTROL_T_OP_SWITCH_CONTROLLER:
-        if (c->controller == ARMCTLD_SLIDING) {
-            *reason = ARMCTL_MSG_INVALID;   /* not in the core yet */
-            return ARMCTL_EINVAL;
-        }
         armctld_ctrl_switch(d, c->controller);
         d->info_dirty = 1;
         d->status_now = 1;

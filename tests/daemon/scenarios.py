@@ -313,7 +313,7 @@ def malformed():
         inject("CONTROL", b"\x01\x02", "size")
         inject("CONTROL", bad_fp(c), "fingerprint")
         for op, ctl, reason in ((0, 0, "invalid"), (99, 0, "invalid"), (4, 17, "invalid"),
-                                (4, msgs.control_t.CONTROLLER_SLIDING, "invalid")):
+                                (4, -1, "invalid")):
             m = H.control(op, ctl)
             m.seq = bus.next_seq("CONTROL")
             inject("CONTROL", m.encode(), reason)
@@ -453,6 +453,107 @@ def control():
         last = bus.commands[-1][1] if len(bus.commands) > n0 else None
         check("sigterm_final_hold", rc == 0 and last is not None and last.mode == msgs.command_t.MODE_HOLD and
               bus.status().mode == S.MODE_HOLD and len(bus.statuses) > s0, (rc, last and last.mode))
+    finally:
+        procs.close()
+
+
+def sliding(arm_name, *extra):
+    """--controller sliding, lockstep, default gains: a 0.3 m position target (Cartesian mode)
+    and a joint target (joint-space mode), each within 3 s simulated; what Sliding cannot use
+    is rejected."""
+    arm = H.arms.load(arm_name)
+    procs = H.Procs()
+    P = arm_name.upper() + "SL"
+    C = msgs.control_t
+    try:
+        start_pair(procs, arm_name, P, "lockstep", d_extra=["--controller", "sliding"] + list(extra))
+        bus = H.Bus(P, keep_commands=False)
+        ok = bus.wait_status(lambda s: s.state_seq >= 0, 20)
+        if not check("status_first", ok, "no STATUS with a state"):
+            return
+        bus.pump(2.5, lambda: bus.infos)
+        info = bus.infos[-1] if bus.infos else None
+        check("info_sliding_gains", info is not None and info.controller == C.CONTROLLER_SLIDING and
+              info.gains.sliding_kd == 160 and info.gains.sliding_lambda == 30,
+              info and (info.controller, info.gains.sliding_kd, info.gains.sliding_lambda))
+        x0, _ = H.ee_pose(arm, bus.state.q)
+        goal = np.asarray(x0) + np.array([0.1, -0.2, -0.2])
+        rej0 = bus.status().rejected_invalid
+        bus.send("TARGET", H.task_target(goal, H.rotz(H.ee_pose(arm, bus.state.q)[1], 0.3),
+                                         dof=(1, 1, 1, 1, 1, 1)))   # orientation: not Sliding's
+        ok = bus.wait_status(lambda s: s.rejected_invalid == rej0 + 1, 5)
+        check("orientation_target_invalid", ok and bus.status().mode == S.MODE_IDLE, bus.status().rejected_invalid)
+        t0 = bus.state.utime
+        tgt = bus.send("TARGET", H.task_target(goal))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.target_seq == tgt.seq and
+                             s.error_pos < 1e-3 and s.state_utime > t0, 60)
+        st = bus.status()
+        FIG["task_reach_sim_s"] = round((st.state_utime - t0) * 1e-6, 3)
+        check("task_reached_within_3s", ok and (st.state_utime - t0) * 1e-6 <= 3.0,
+              f"{(st.state_utime - t0) * 1e-6:.3f} s, error_pos {st.error_pos}")
+        bus.pump(0.3)
+        ep = float(np.linalg.norm(H.ee_pose(arm, bus.state.q)[0] - goal))
+        FIG["task_fk_error_mm"] = round(ep * 1e3, 4)
+        check("task_fk", ep < 1e-3, ep)
+        # joint space: 0.3 rad on every joint, towards 0 (inside every range)
+        q_now = np.array(bus.state.q[:arm.ndof])
+        qg = q_now + np.where(q_now > 0, -0.3, 0.3)
+        t0 = bus.state.utime
+        jt = bus.send("TARGET", H.joint_target(qg))
+        ok = bus.wait_status(lambda s: s.target_seq == jt.seq and s.error_joint < 1e-3 and s.state_utime > t0, 60)
+        st = bus.status()
+        FIG["joint_reach_sim_s"] = round((st.state_utime - t0) * 1e-6, 3)
+        check("joint_reached_within_3s", ok and (st.state_utime - t0) * 1e-6 <= 3.0,
+              f"{(st.state_utime - t0) * 1e-6:.3f} s, error_joint {st.error_joint}")
+        bus.pump(0.3)
+        eq = float(np.max(np.abs(np.array(bus.state.q[:arm.ndof]) - qg)))
+        FIG["joint_error_rad"] = round(eq, 6)
+        check("joint_state", eq < 1e-3, eq)
+        st = bus.status()
+        check("no_faults", st.fault == S.FAULT_NONE and st.mode == S.MODE_RUNNING, (st.fault, st.mode))
+    finally:
+        procs.close()
+
+
+def slideswitch():
+    """UR5, lockstep: OSC -> Sliding -> OSC, each switch while the arm moves: the new controller
+    holds where the arm is, and no torque step exceeds the rate limit (which binds)."""
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "SLSW"
+    C = msgs.control_t
+    rate_max = 2000.0
+    try:
+        start_pair(procs, "ur5", P, "lockstep", d_extra=["--tau-rate-max", str(rate_max)])
+        bus = H.Bus(P)
+        t = wait_running_target(bus, arm, P)
+        if not check("running", t is not None, bus.status()):
+            return
+        bus.wait_status(lambda s: s.ee_speed > 0.05, 10)
+        n_switch = len(bus.commands)
+        c = bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_SLIDING))
+        ok = bus.wait_status(lambda s: s.controller == C.CONTROLLER_SLIDING and s.control_seq == c.seq, 5)
+        speed = bus.status().ee_speed
+        FIG["speed_at_switch_to_sliding"] = round(speed, 3)
+        check("switch_sliding_while_moving", ok and bus.status().mode == S.MODE_RUNNING and speed > 0.02, speed)
+        ok = bus.wait_status(lambda s: s.ee_speed < 1e-3 and s.error_joint < 0.05, 20)
+        check("sliding_holds", ok, (bus.status().ee_speed, bus.status().error_joint))
+        x0, _ = H.ee_pose(arm, bus.state.q)
+        goal = np.asarray(x0) + np.array([-0.1, 0.2, 0.2])
+        tgt = bus.send("TARGET", H.task_target(goal))
+        bus.wait_status(lambda s: s.target_seq == tgt.seq and s.ee_speed > 0.05, 10)
+        c = bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC))
+        ok = bus.wait_status(lambda s: s.controller == C.CONTROLLER_OSC and s.control_seq == c.seq, 5)
+        speed = bus.status().ee_speed
+        FIG["speed_at_switch_to_osc"] = round(speed, 3)
+        check("switch_osc_while_moving", ok and bus.status().mode == S.MODE_RUNNING and speed > 0.02, speed)
+        ok = bus.wait_status(lambda s: s.ee_speed < 1e-3 and s.error_pos < 5e-3, 20)
+        check("osc_holds", ok, (bus.status().ee_speed, bus.status().error_pos))
+        worst = torque_steps(bus.commands[n_switch:])
+        FIG["max_torque_step"] = round(worst, 4)
+        check("torque_step_limited", worst <= rate_max * 1e-3 + 1e-9, worst)
+        check("rate_limit_binds", worst > 0.99 * rate_max * 1e-3, worst)
+        check("no_faults", bus.status().fault == S.FAULT_NONE, bus.status().fault)
     finally:
         procs.close()
 

@@ -18,6 +18,8 @@ EXAMPLES = sorted((REPO / "core" / "daemon" / "examples").glob("*.conf"))
 REACH = {"status_first", "idle_before_target", "info_published", "reached_status", "reached_within_3s",
          "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
          "path_end_fk", "orient_path_followed", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+SLIDING = {"status_first", "info_sliding_gains", "orientation_target_invalid", "task_reached_within_3s", "task_fk",
+           "joint_reached_within_3s", "joint_state", "no_faults"}
 ALLOC = {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"}
 REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 EXPECTED = {
@@ -40,6 +42,10 @@ EXPECTED = {
                   "stale_without_states", "new_session_accepted", "stale_recovers_by_itself"},
     ("userarm",): {"info_user_model", "user_arm_reaches", "model_differs"},
     ("twoarms",): {"reached_ur5", "reached_jaco2", "own_prefix_ur5", "own_prefix_jaco2"},
+    ("sliding", "ur5"): SLIDING,
+    ("sliding", "jaco2"): SLIDING,
+    ("slideswitch",): {"running", "switch_sliding_while_moving", "sliding_holds", "switch_osc_while_moving",
+                       "osc_holds", "torque_step_limited", "rate_limit_binds", "no_faults"},
     ("alloc", "lockstep"): ALLOC,
     ("alloc", "realtime"): ALLOC,
 }
@@ -78,11 +84,17 @@ def test_help_documents_every_option_and_default_gains():
                 "--ko", "--kv", "--ki", "--vmax", "--null-damping-kv", "--null-rest-kp", "--null-rest-kv",
                 "--rest-q", "--rest-mask", "--joint-kp", "--joint-kv", "--ctrlr-dof", "--tau-max",
                 "--tau-rate-max", "--stale-ms", "--recovery-ticks", "--ramp-ticks", "--limit-margin",
-                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--jitter-histogram", "--quiet"):
+                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--jitter-histogram", "--quiet",
+                "--sliding-kd", "--sliding-lambda", "--sliding-damping", "--obstacle-threshold", "--obstacle-gain",
+                "--obstacle-max", "--obstacles-in-null-space", "--joint-limits", "--joint-limits-tau",
+                "--joint-limits-gradient"):
         assert opt in p.stdout, opt
     assert "kp 100, ko 100, kv 20" in p.stdout
     assert "(default 10; 0 = off)" in p.stdout          # Damping kv
     assert "Joint controller stiffness (default 100)" in p.stdout
+    assert "Sliding gain on the surface s (default 160" in p.stdout
+    assert "Sliding surface bandwidth lambda (default 30" in p.stdout
+    assert "inertia (default)" in p.stdout
 
 
 @pytest.mark.parametrize("args,says", [
@@ -90,8 +102,11 @@ def test_help_documents_every_option_and_default_gains():
     (["--arm", "ur5", "--kp", "nan"], "--kp: 'nan'"),
     (["--arm", "ur5", "--bogus", "1"], "unknown option '--bogus'"),
     (["--arm", "ur5", "--clock", "fast"], "--clock must be realtime or lockstep, not 'fast'"),
-    (["--arm", "ur5", "--controller", "sliding"], "ENOTSUP"),
-    (["--arm", "ur5", "--controller", "pid"], "--controller must be osc, joint or floating"),
+    (["--arm", "ur5", "--controller", "pid"], "--controller must be osc, joint, sliding or floating"),
+    (["--arm", "ur5", "--sliding-kd", "-3"], "--sliding-kd: '-3' is not a finite number >= 0"),
+    (["--arm", "ur5", "--sliding-damping", "matrix"], "--sliding-damping must be inertia or scalar, not 'matrix'"),
+    (["--arm", "ur5", "--obstacle-threshold", "0"], "--obstacle-threshold: '0' is not a distance > 0"),
+    (["--arm", "ur5", "--joint-limits-tau", "inf"], "--joint-limits-tau: 'inf'"),
     (["--arm", "ur5", "--rate", "0"], "--rate: '0'"),
     (["--arm", "ur5", "--ctrlr-dof", "xq"], "--ctrlr-dof"),
     (["--arm", "ur5", "--tau-max", "1,2"], "--tau-max has 2 values, ur5 has 6 joints"),
@@ -139,7 +154,7 @@ def test_example_configs_run(conf):
 
 
 def test_examples_cover_every_controller():
-    assert {p.stem for p in EXAMPLES} == {"osc", "joint", "floating"}
+    assert {p.stem for p in EXAMPLES} == {"osc", "joint", "sliding", "floating"}
 
 
 @pytest.mark.parametrize("text,says", [

@@ -141,9 +141,10 @@ static void test_stopped_stays_stopped(void **unused)
     assert_int_equal(d->mode, S_HOLD);
     d->state_recv_us = 100000;
     c.op = ARMLCM_CONTROL_T_OP_SWITCH_CONTROLLER;
-    c.controller = ARMLCM_CONTROL_T_CONTROLLER_SLIDING;
-    assert_int_equal(armctld_safety_control(d, &c, 0, 0, &reason), ARMCTL_EINVAL);
-    assert_int_equal(reason, ARMCTL_MSG_INVALID);
+    c.controller = ARMLCM_CONTROL_T_CONTROLLER_SLIDING;   /* allowed, but HOLD stays HOLD */
+    assert_int_equal(armctld_safety_control(d, &c, 0, 0, &reason), ARMCTL_OK);
+    assert_int_equal(d->controller, ARMCTLD_SLIDING);
+    assert_int_equal(d->mode, S_HOLD);
     drop(d);
 }
 
@@ -183,6 +184,118 @@ static void test_targets_by_controller_and_no_alloc(void **unused)
     d->controller = ARMCTLD_FLOATING;
     t.kind = ARMLCM_TARGET_T_KIND_JOINT;
     assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_EINVAL);   /* Floating: none */
+    drop(d);
+}
+
+/* Sliding takes either target (task: position only), obstacles change the
+ * OSC's torque, and none of it allocates once set up. */
+static void test_sliding_and_obstacles_no_alloc(void **unused)
+{
+    armctld *d = make();
+    armlcm_target_t t;
+    armlcm_obstacles_t o;
+    double tau[ARMCTL_NMAX], u_free[ARMCTL_NMAX], T[16];
+    int reason;
+    (void)unused;
+    memset(&t, 0, sizeof t);
+    memset(&o, 0, sizeof o);
+    ur5_model.T(d->state.q, ur5_model.ee_frame, T);
+    t.kind = ARMLCM_TARGET_T_KIND_TASK;
+    t.position[0] = T[3] + 0.1;
+    t.position[1] = T[7] - 0.2;
+    t.position[2] = T[11] - 0.2;
+    t.ctrlr_dof[0] = t.ctrlr_dof[1] = t.ctrlr_dof[2] = 1;
+    t.ref_frame = ARMLCM_TARGET_T_FRAME_EE;
+    d->mode = S_RUNNING;
+    alloc_count_reset();
+    /* OSC without, then with a sphere by the EE's way: the torque changes */
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    assert_int_equal(armctld_ctrl_compute(d, 0), ARMCTL_OK);
+    memcpy(u_free, d->u, sizeof u_free);
+    o.n = 1;
+    o.center[0][0] = T[3] + 0.05;
+    o.center[0][1] = T[7] - 0.1;
+    o.center[0][2] = T[11] - 0.1;
+    o.radius[0] = 0.05;
+    assert_int_equal(armctld_ctrl_set_obstacles(d, &o), ARMCTL_OK);
+    assert_int_equal(armctld_ctrl_compute(d, 1000), ARMCTL_OK);
+    {
+        double diff = 0;
+        for (int i = 0; i < d->n; i++)
+            diff = fmax(diff, fabs(d->u[i] - u_free[i]));
+        assert_true(diff > 1e-3);
+    }
+    o.radius[0] = -1;   /* the core refuses it: the old list stays */
+    assert_int_not_equal(armctld_ctrl_set_obstacles(d, &o), ARMCTL_OK);
+    assert_int_equal(d->null_obst.obst.n_obstacles, 1);
+    /* Sliding: a task target (position only) and a joint target */
+    assert_int_equal(armctld_ctrl_switch(d, ARMCTLD_SLIDING), ARMCTL_OK);
+    assert_int_equal(d->target.kind, ARMLCM_TARGET_T_KIND_JOINT);   /* holds where the arm is */
+    assert_int_equal(armctld_ctrl_compute(d, 2000), ARMCTL_OK);
+    assert_int_equal(armctld_safety_shape(d, tau, 1e-3), ARMCTL_OK);
+    t.ctrlr_dof[3] = 1;                                             /* orientation: not Sliding's */
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_EINVAL);
+    assert_int_equal(reason, ARMCTL_MSG_INVALID);
+    t.ctrlr_dof[3] = 0;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    for (int k = 0; k < 5; k++) {
+        assert_int_equal(armctld_ctrl_compute(d, 3000 + 1000 * k), ARMCTL_OK);
+        assert_int_equal(armctld_safety_shape(d, tau, 1e-3), ARMCTL_OK);
+        armctld_ctrl_track(d);
+    }
+    assert_true(d->error_pos > 0.1);
+    t.kind = ARMLCM_TARGET_T_KIND_JOINT;
+    t.n = (int8_t)d->n;
+    memcpy(t.q, ur5_model.q_rest, sizeof(double) * (size_t)d->n);
+    t.q[0] += 0.3;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    assert_int_equal(armctld_ctrl_compute(d, 9000), ARMCTL_OK);
+    armctld_ctrl_track(d);
+    assert_true(fabs(d->error_joint - 0.3) < 1e-12);
+    assert_int_equal(alloc_count(), 0);
+    drop(d);
+}
+
+/* The inertia-weighted surface gain is kd s's direction-wise bound: with s
+ * along the heaviest joint alone (dq on joint 1, joint target = q) the
+ * torque it adds is kd / rho M s, never more than kd |s| on any joint. */
+static void test_sliding_inertia_weighting(void **unused)
+{
+    armctld *d = make();
+    armlcm_target_t t;
+    double u_scalar[ARMCTL_NMAX], M[ARMCTL_NMAX * ARMCTL_NMAX], rho = 0;
+    const int n = ur5_model.ndof;
+    int reason;
+    (void)unused;
+    memset(&t, 0, sizeof t);
+    t.kind = ARMLCM_TARGET_T_KIND_JOINT;
+    t.n = (int8_t)n;
+    memcpy(t.q, d->state.q, sizeof(double) * (size_t)n);
+    d->state.dq[1] = 0.5;    /* s = dq (q on target, no target velocity; lambda (q - q_d) = 0) */
+    d->mode = S_RUNNING;
+    d->controller = ARMCTLD_SLIDING;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    d->cfg.sliding_inertia = 0;
+    assert_int_equal(armctld_ctrl_set_gains(d, &d->gains), ARMCTL_OK);
+    assert_int_equal(armctld_ctrl_compute(d, 0), ARMCTL_OK);
+    memcpy(u_scalar, d->u, sizeof u_scalar);
+    d->cfg.sliding_inertia = 1;
+    assert_int_equal(armctld_ctrl_set_gains(d, &d->gains), ARMCTL_OK);
+    assert_int_equal(armctld_ctrl_compute(d, 0), ARMCTL_OK);
+    ur5_model.M(d->state.q, M);
+    for (int i = 0; i < n; i++) {
+        double r = 0;
+        for (int j = 0; j < n; j++)
+            r += fabs(M[i * n + j]);
+        rho = fmax(rho, r);
+    }
+    /* scalar: -kd s on joint 1 only; weighted: -(kd / rho) M[:,1] s_1 on every joint */
+    for (int i = 0; i < n; i++) {
+        const double damp_w = -(160.0 / rho) * M[i * n + 1] * 0.5;
+        const double damp_s = i == 1 ? -160.0 * 0.5 : 0.0;
+        assert_true(fabs((d->u[i] - damp_w) - (u_scalar[i] - damp_s)) < 1e-9);
+        assert_true(fabs(damp_w) <= 160.0 * 0.5 + 1e-12);
+    }
     drop(d);
 }
 
@@ -259,6 +372,8 @@ int main(void)
         cmocka_unit_test(test_stopped_stays_stopped),
         cmocka_unit_test(test_targets_by_controller_and_no_alloc),
         cmocka_unit_test(test_tick_nonfinite_output_holds),
+        cmocka_unit_test(test_sliding_and_obstacles_no_alloc),
+        cmocka_unit_test(test_sliding_inertia_weighting),
     };
     return cmocka_run_group_tests_name("daemon_safety", tests, NULL, NULL);
 }
