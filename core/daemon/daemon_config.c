@@ -30,10 +30,12 @@ void armctld_config_default(armctld_config *c)
     c->null_damping_kv = 10;
     c->joint_kp = 100;
     c->joint_kv = 20;
-    /* abr_control's Sliding gains, applied inertia-weighted (daemon_ctrl.c:
-     * a scalar kd on a UR5 at a 1 ms step is unstable or does not reach) */
+    /* abr_control's kd, applied inertia-weighted (daemon_ctrl.c: a scalar kd
+     * on a UR5 at a 1 ms step is unstable or does not reach); lambda 5, not
+     * abr_control's 30, which sends a 0.3 m step target at up to 3.9 m/s
+     * (UR5; 1.2 m/s at 5, still reached in 1.2 s, measured) */
     c->sliding_kd = 160;
-    c->sliding_lambda = 30;
+    c->sliding_lambda = 5;
     c->sliding_inertia = 1;
     /* abr_control's AvoidObstacles threshold and maximum; gain 20 as
      * test_closedloop2 (abr's 1 barely bends a UR5 reach at kp 100) */

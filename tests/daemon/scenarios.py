@@ -474,7 +474,7 @@ def sliding(arm_name, *extra):
         bus.pump(2.5, lambda: bus.infos)
         info = bus.infos[-1] if bus.infos else None
         check("info_sliding_gains", info is not None and info.controller == C.CONTROLLER_SLIDING and
-              info.gains.sliding_kd == 160 and info.gains.sliding_lambda == 30,
+              info.gains.sliding_kd == 160 and info.gains.sliding_lambda == 5,
               info and (info.controller, info.gains.sliding_kd, info.gains.sliding_lambda))
         x0, _ = H.ee_pose(arm, bus.state.q)
         goal = np.asarray(x0) + np.array([0.1, -0.2, -0.2])
@@ -554,6 +554,96 @@ def slideswitch():
         check("torque_step_limited", worst <= rate_max * 1e-3 + 1e-9, worst)
         check("rate_limit_binds", worst > 0.99 * rate_max * 1e-3, worst)
         check("no_faults", bus.status().fault == S.FAULT_NONE, bus.status().fault)
+    finally:
+        procs.close()
+
+
+def seg_clearance(arm, q, sphere):
+    """Closest approach of the arm's link segments (joint anchors in chain order, then EE: the
+    segments AvoidObstacles acts on) to the sphere's surface, m (< 0: inside), from the
+    generated T of armctl.arms."""
+    q = np.asarray(q)[:arm.ndof]
+    pts = [arm.T(j + ":anchor", q)[:3, 3] for j in arm.joint_names] + [arm.T("EE", q)[:3, 3]]
+    c, r = np.asarray(sphere[:3]), sphere[3]
+    best = 1e300
+    for p1, p2 in zip(pts, pts[1:]):
+        d = p2 - p1
+        dd = float(d @ d)
+        t = 0.0 if dd == 0 else min(1.0, max(0.0, float((c - p1) @ d) / dd))
+        best = min(best, float(np.linalg.norm(c - (p1 + t * d))) - r)
+    return best
+
+
+def obstacle_run(procs, arm, P, goal, sphere, send, seconds, d_extra=()):
+    """One lockstep OSC reach from armsim's start to goal, the clearance to sphere watched on
+    every STATE; send: sphere sent as OBSTACLES first. Returns (bus, clearances)."""
+    start_pair(procs, arm.name, P, "lockstep", d_extra=d_extra)
+    bus = H.Bus(P, keep_commands=False)
+    raw = []   # kept raw: decoding and FK after the run, so the client keeps up with lockstep
+    bus.lc.subscribe(P + "_STATE", lambda ch, data: raw.append(data))
+    if not bus.wait_status(lambda s: s.state_seq >= 0, 20):
+        return bus, []
+    if send:
+        o = msgs.obstacles_t()
+        o.n = 1
+        o.center = [list(sphere[:3])] + [[0.0] * 3] * 15
+        o.radius = [sphere[3]] + [0.0] * 15
+        bus.send("OBSTACLES", o)
+        bus.pump(2.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
+    t0 = bus.state.utime
+    k0 = len(raw)
+    bus.send("TARGET", H.task_target(goal))
+    bus.pump(120, lambda: bus.state is not None and bus.state.utime - t0 >= seconds * 1e6)
+    states = {}
+    for data in raw[k0:]:
+        s = msgs.decode(msgs.state_t, data)
+        states[s.seq] = s
+    seqs = sorted(states)
+    FIG[P + "_states_seen"] = len(seqs)
+    FIG[P + "_states_run"] = seqs[-1] - seqs[0] + 1 if seqs else 0
+    return bus, [seg_clearance(arm, states[k].q, sphere) for k in seqs]
+
+
+def obstacles():
+    """UR5, lockstep, OSC with the daemon's default gains: a 5 cm sphere at the middle of the
+    EE's straight way to a 0.3 m target. Without OBSTACLES a link segment passes through it;
+    with them every segment stays out of it (every STATE armsim published, through the
+    generated T) and the EE still gets within 1 cm of the target in 3 s. The field's range is
+    --obstacle-threshold 0.08 m: at abr_control's 0.2 the target itself lies in the field
+    (0.10 m from the surface), whose equilibrium is then 11 cm short of it (measured)."""
+    arm = H.arms.load("ur5")
+    x0 = None
+    procs = H.Procs()
+    try:
+        # where armsim starts (its rest posture), for the goal and the sphere
+        x0 = H.ee_pose(arm, arm.q_rest)[0]
+        goal = np.asarray(x0) + np.array([0.1, -0.2, -0.2])
+        sphere = list(0.5 * (np.asarray(x0) + goal)) + [0.05]
+        bus, clear = obstacle_run(procs, arm, "OBS0", goal, sphere, False, 3.0)
+        FIG["plain_deepest_inside_m"] = round(-min(clear), 4) if clear else None
+        check("plain_run_enters_sphere", FIG["OBS0_states_run"] >= 3000 and clear and min(clear) < -0.01,
+              clear and min(clear))
+        x = H.ee_pose(arm, bus.state.q)[0]
+        check("plain_run_reaches", np.linalg.norm(x - goal) < 1e-3, np.linalg.norm(x - goal))
+        procs.close()
+        procs = H.Procs()
+        bus, clear = obstacle_run(procs, arm, "OBS1", goal, sphere, True, 3.0,
+                                  d_extra=["--obstacle-threshold", "0.08"])
+        info = bus.infos[-1] if bus.infos else None
+        check("obstacles_in_info", info is not None and info.obstacles.n == 1 and
+              abs(info.obstacles.radius[0] - 0.05) < 1e-12, info and info.obstacles.n)
+        FIG["avoid_closest_clearance_m"] = round(min(clear), 4) if clear else None
+        FIG["avoid_states"] = len(clear)
+        # a Python client may miss a few states of a lockstep run (its UDP buffer): nearly all
+        check("avoid_every_state_checked", FIG["OBS1_states_run"] >= 3000 and
+              len(clear) >= 0.97 * FIG["OBS1_states_run"], (len(clear), FIG["OBS1_states_run"]))
+        check("avoid_segments_outside", clear and min(clear) > 0, clear and min(clear))
+        x = H.ee_pose(arm, bus.state.q)[0]
+        err = float(np.linalg.norm(x - goal))
+        FIG["avoid_ee_error_after_3s_m"] = round(err, 4)
+        check("avoid_gets_near", err < 0.01, err)
+        st = bus.status()
+        check("avoid_no_faults", st.fault == S.FAULT_NONE and st.mode == S.MODE_RUNNING, (st.fault, st.mode))
     finally:
         procs.close()
 
@@ -709,7 +799,7 @@ def alloc(clock):
     out = tempfile.mktemp(prefix="tick-alloc-")
     so = str(H.BUILD / "tests" / "daemon" / "libtick_alloc.so")
     try:
-        d = H.armctld(procs, "ur5", P, clock, env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
+        d = H.armctld(procs, "ur5", P, clock, ["--obstacle-gain", "1"], env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
                                                           "TICK_ALLOC_SKIP": "50"})
         bus = H.Bus(P, keep_commands=False)
         bus.pump(10, lambda: bus.status() is not None)
@@ -744,7 +834,25 @@ def alloc(clock):
         every_channel(x0 + np.array([0.1, -0.2, -0.2]),
                       [(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_JOINT), (C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC),
                        (C.OP_STOP, 0), (C.OP_RESUME, 0), (C.OP_CLEAR_FAULT, 0)])
-        bus.send("TARGET", H.task_target(x0 + np.array([0.1, -0.2, -0.2])))
+        # a small sphere 0.15 m beside the EE, inside the field's range (AvoidObstacles runs its
+        # whole step) but off the way, in a weak field (--obstacle-gain 1: at the default 20 this
+        # wall-clock-paced sequence lets the field swing the UR5's free, light wrist to its
+        # limits now and then, a HOLD this allocation scenario is not about); then Sliding on
+        # both kinds of target, then the list cleared and OSC back for the final reach
+        goal = x0 + np.array([0.1, -0.2, -0.2])
+        o = msgs.obstacles_t()
+        o.n, o.center, o.radius = 1, [list(x0 + np.array([0.0, 0.0, 0.15]))] + [[0.0] * 3] * 15, [0.01] + [0.0] * 15
+        bus.send("TARGET", H.task_target(goal))
+        bus.send("OBSTACLES", o)
+        bus.pump(0.4)
+        bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_SLIDING))
+        bus.send("TARGET", H.task_target(x0))
+        bus.pump(0.3)
+        bus.send("TARGET", H.joint_target(arm.q_rest))
+        bus.pump(0.3)
+        bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC))
+        bus.send("OBSTACLES", msgs.obstacles_t())
+        bus.send("TARGET", H.task_target(goal))
         bus.wait_status(lambda s: s.error_pos < 1e-3 and s.mode == S.MODE_RUNNING, 30)
         bus.pump(1.2)   # an INFO at 1 Hz in the window too
         st = bus.status()

@@ -44,6 +44,8 @@ EXPECTED = {
     ("twoarms",): {"reached_ur5", "reached_jaco2", "own_prefix_ur5", "own_prefix_jaco2"},
     ("sliding", "ur5"): SLIDING,
     ("sliding", "jaco2"): SLIDING,
+    ("obstacles",): {"plain_run_enters_sphere", "plain_run_reaches", "obstacles_in_info", "avoid_every_state_checked",
+                     "avoid_segments_outside", "avoid_gets_near", "avoid_no_faults"},
     ("slideswitch",): {"running", "switch_sliding_while_moving", "sliding_holds", "switch_osc_while_moving",
                        "osc_holds", "torque_step_limited", "rate_limit_binds", "no_faults"},
     ("alloc", "lockstep"): ALLOC,
@@ -93,7 +95,7 @@ def test_help_documents_every_option_and_default_gains():
     assert "(default 10; 0 = off)" in p.stdout          # Damping kv
     assert "Joint controller stiffness (default 100)" in p.stdout
     assert "Sliding gain on the surface s (default 160" in p.stdout
-    assert "Sliding surface bandwidth lambda (default 30" in p.stdout
+    assert "Sliding surface bandwidth lambda (default 5" in p.stdout
     assert "inertia (default)" in p.stdout
 
 

@@ -256,6 +256,53 @@ static void test_sliding_and_obstacles_no_alloc(void **unused)
     drop(d);
 }
 
+/* --joint-limits puts AvoidJointLimits (model limits, its max_torque) in the
+ * OSC's null space: near a limit the OSC's torque changes, far from every
+ * limit it does not. */
+static void test_joint_limits_in_null_space(void **unused)
+{
+    armctld *d = make();
+    armlcm_target_t t;
+    double u_off[ARMCTL_NMAX], T[16];
+    int reason;
+    (void)unused;
+    memset(&t, 0, sizeof t);
+    ur5_model.T(d->state.q, ur5_model.ee_frame, T);
+    t.kind = ARMLCM_TARGET_T_KIND_TASK;
+    t.position[0] = T[3] + 0.1;
+    t.position[1] = T[7];
+    t.position[2] = T[11];
+    t.ctrlr_dof[0] = t.ctrlr_dof[1] = t.ctrlr_dof[2] = 1;
+    t.ref_frame = ARMLCM_TARGET_T_FRAME_EE;
+    d->mode = S_RUNNING;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    d->state.q[3] = ur5_model.q_max[3] - 0.2;   /* 0.2 rad from joint 3's upper limit */
+    assert_int_equal(armctld_ctrl_compute(d, 0), ARMCTL_OK);
+    memcpy(u_off, d->u, sizeof u_off);
+    assert_int_equal(d->osc.cfg.n_null, 1);      /* Damping only */
+    d->cfg.joint_limits = 1;
+    d->cfg.joint_limits_gradient = 1;
+    d->cfg.joint_limits_tau = 10;
+    {
+        char err[ARMCTLD_ERRLEN];
+        armctld_ctrl_free(d);
+        assert_int_equal(armctld_ctrl_init(d, err, sizeof err), ARMCTL_OK);
+    }
+    d->mode = S_RUNNING;
+    assert_int_equal(armctld_ctrl_set_target(d, &t, &reason), ARMCTL_OK);
+    assert_int_equal(d->osc.cfg.n_null, 2);      /* Damping, AvoidJointLimits */
+    alloc_count_reset();
+    assert_int_equal(armctld_ctrl_compute(d, 0), ARMCTL_OK);
+    assert_int_equal(alloc_count(), 0);
+    {
+        double diff = 0;
+        for (int i = 0; i < d->n; i++)
+            diff = fmax(diff, fabs(d->u[i] - u_off[i]));
+        assert_true(diff > 1e-3);               /* exp(-1 / (q - hi)) = exp(5), capped at 10 N.m */
+    }
+    drop(d);
+}
+
 /* The inertia-weighted surface gain is kd s's direction-wise bound: with s
  * along the heaviest joint alone (dq on joint 1, joint target = q) the
  * torque it adds is kd / rho M s, never more than kd |s| on any joint. */
@@ -374,6 +421,7 @@ int main(void)
         cmocka_unit_test(test_tick_nonfinite_output_holds),
         cmocka_unit_test(test_sliding_and_obstacles_no_alloc),
         cmocka_unit_test(test_sliding_inertia_weighting),
+        cmocka_unit_test(test_joint_limits_in_null_space),
     };
     return cmocka_run_group_tests_name("daemon_safety", tests, NULL, NULL);
 }
