@@ -577,10 +577,15 @@ def seg_clearance(arm, q, sphere):
 def obstacle_run(procs, arm, P, goal, sphere, send, seconds, d_extra=()):
     """One lockstep OSC reach from armsim's start to goal, the clearance to sphere watched on
     every STATE; send: sphere sent as OBSTACLES first. Returns (bus, clearances)."""
+    import lcm
     start_pair(procs, arm.name, P, "lockstep", d_extra=d_extra)
-    bus = H.Bus(P, keep_commands=False)
-    raw = []   # kept raw: decoding and FK after the run, so the client keeps up with lockstep
-    bus.lc.subscribe(P + "_STATE", lambda ch, data: raw.append(data))
+    # a 4 MB socket buffer (net.core.rmem_max here): a Python client behind a lockstep run
+    # otherwise loses states in the kernel
+    bus = H.Bus(P, lc=lcm.LCM(os.environ["LCM_DEFAULT_URL"] + "&recv_buf_size=4194304"), keep_commands=False)
+    # kept raw (decoding and FK after the run) and queued without LCM's default cap of 30
+    # messages per subscription, so a client behind a lockstep run loses none
+    raw = []
+    bus.lc.subscribe(P + "_STATE", lambda ch, data: raw.append(data)).set_queue_capacity(1 << 20)
     if not bus.wait_status(lambda s: s.state_seq >= 0, 20):
         return bus, []
     if send:
@@ -590,17 +595,19 @@ def obstacle_run(procs, arm, P, goal, sphere, send, seconds, d_extra=()):
         o.radius = [sphere[3]] + [0.0] * 15
         bus.send("OBSTACLES", o)
         bus.pump(2.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
-    t0 = bus.state.utime
     k0 = len(raw)
+    t0 = msgs.decode(msgs.state_t, raw[-1]).utime   # the raw queue's own time, not the Bus's
     bus.send("TARGET", H.task_target(goal))
-    bus.pump(120, lambda: bus.state is not None and bus.state.utime - t0 >= seconds * 1e6)
+    # until the raw queue itself is past the end (the Bus's own STATE queue may run ahead)
+    bus.pump(120, lambda: len(raw) > k0 and msgs.decode(msgs.state_t, raw[-1]).utime - t0 >= seconds * 1e6)
     states = {}
     for data in raw[k0:]:
         s = msgs.decode(msgs.state_t, data)
         states[s.seq] = s
-    seqs = sorted(states)
+    seqs = sorted(k for k in states if states[k].utime >= t0)
     FIG[P + "_states_seen"] = len(seqs)
-    FIG[P + "_states_run"] = seqs[-1] - seqs[0] + 1 if seqs else 0
+    FIG[P + "_states_run"] = seqs[-1] - seqs[0] + 1 if seqs else 0   # = seen: none missed
+    FIG[P + "_span_s"] = (states[seqs[-1]].utime - t0) * 1e-6 if seqs else 0
     return bus, [seg_clearance(arm, states[k].q, sphere) for k in seqs]
 
 
@@ -621,7 +628,7 @@ def obstacles():
         sphere = list(0.5 * (np.asarray(x0) + goal)) + [0.05]
         bus, clear = obstacle_run(procs, arm, "OBS0", goal, sphere, False, 3.0)
         FIG["plain_deepest_inside_m"] = round(-min(clear), 4) if clear else None
-        check("plain_run_enters_sphere", FIG["OBS0_states_run"] >= 3000 and clear and min(clear) < -0.01,
+        check("plain_run_enters_sphere", FIG["OBS0_span_s"] >= 3.0 and clear and min(clear) < -0.01,
               clear and min(clear))
         x = H.ee_pose(arm, bus.state.q)[0]
         check("plain_run_reaches", np.linalg.norm(x - goal) < 1e-3, np.linalg.norm(x - goal))
@@ -634,9 +641,8 @@ def obstacles():
               abs(info.obstacles.radius[0] - 0.05) < 1e-12, info and info.obstacles.n)
         FIG["avoid_closest_clearance_m"] = round(min(clear), 4) if clear else None
         FIG["avoid_states"] = len(clear)
-        # a Python client may miss a few states of a lockstep run (its UDP buffer): nearly all
-        check("avoid_every_state_checked", FIG["OBS1_states_run"] >= 3000 and
-              len(clear) >= 0.97 * FIG["OBS1_states_run"], (len(clear), FIG["OBS1_states_run"]))
+        check("avoid_every_state_checked", FIG["OBS1_span_s"] >= 3.0 and
+              len(clear) == FIG["OBS1_states_run"], (len(clear), FIG["OBS1_states_run"], FIG["OBS1_span_s"]))
         check("avoid_segments_outside", clear and min(clear) > 0, clear and min(clear))
         x = H.ee_pose(arm, bus.state.q)[0]
         err = float(np.linalg.norm(x - goal))
