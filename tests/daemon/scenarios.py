@@ -509,6 +509,19 @@ def sliding(arm_name, *extra):
         eq = float(np.max(np.abs(np.array(bus.state.q[:arm.ndof]) - qg)))
         FIG["joint_error_rad"] = round(eq, 6)
         check("joint_state", eq < 1e-3, eq)
+        # GAINS carry Sliding's gains: a complete set from INFO with kd and lambda changed
+        g = bus.infos[-1].gains
+        g.seq, g.sliding_kd, g.sliding_lambda = 0, 80.0, 8.0
+        g = bus.send("GAINS", g)
+        ok = bus.pump(3, lambda: bus.infos and bus.infos[-1].gains.seq == g.seq and
+                      bus.status().gains_seq == g.seq)
+        gi = bus.infos[-1].gains
+        check("gains_set_sliding", ok and gi.sliding_kd == 80.0 and gi.sliding_lambda == 8.0 and
+              bus.status().gains_seq == g.seq, (gi.seq, gi.sliding_kd, gi.sliding_lambda))
+        x1 = H.ee_pose(arm, bus.state.q)[0] + np.array([0.0, 0.05, 0.05])
+        tgt = bus.send("TARGET", H.task_target(x1))
+        ok = bus.wait_status(lambda s: s.target_seq == tgt.seq and s.error_pos < 1e-3, 30)
+        check("reaches_with_new_gains", ok, bus.status().error_pos)
         st = bus.status()
         check("no_faults", st.fault == S.FAULT_NONE and st.mode == S.MODE_RUNNING, (st.fault, st.mode))
     finally:
