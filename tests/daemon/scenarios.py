@@ -509,6 +509,26 @@ def sliding(arm_name, *extra):
         eq = float(np.max(np.abs(np.array(bus.state.q[:arm.ndof]) - qg)))
         FIG["joint_error_rad"] = round(eq, 6)
         check("joint_state", eq < 1e-3, eq)
+        # a position-only PATH back towards the start, followed by Sliding's Cartesian mode
+        xs = H.ee_pose(arm, bus.state.q)[0]
+        p = path_request(xs, x0, max_velocity=0.3)
+        p.start_from_current = True
+        bus.send("PATH", p)
+        devs = []
+        ok = bus.wait_status(lambda s: s.path_seq == p.seq and s.path_steps > 0, 5)
+        end = time.monotonic() + 30
+        while ok and time.monotonic() < end:
+            n0 = len(bus.statuses)
+            bus.pump(0.1)
+            devs += [st.error_pos for _, st in bus.statuses[n0:] if st.path_steps > 0]
+            st = bus.status()
+            if st.path_step >= st.path_steps - 1 and st.error_pos < 1e-3:
+                break
+        st = bus.status()
+        FIG["path_max_deviation_mm"] = round(max(devs) * 1e3, 3) if devs else None
+        check("path_followed", ok and st.path_step >= st.path_steps - 1 and st.error_pos < 1e-3 and devs and
+              max(devs) < 0.01 and np.linalg.norm(H.ee_pose(arm, bus.state.q)[0] - x0) < 1e-3,
+              (st.path_step, st.path_steps, st.error_pos, devs[:5]))
         # GAINS carry Sliding's gains: a complete set from INFO with kd and lambda changed
         g = bus.infos[-1].gains
         g.seq, g.sliding_kd, g.sliding_lambda = 0, 80.0, 8.0

@@ -19,7 +19,7 @@ REACH = {"status_first", "idle_before_target", "info_published", "reached_status
          "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
          "path_end_fk", "orient_path_followed", "no_rejections", "sigterm_exit_0", "no_undecodable"}
 SLIDING = {"status_first", "info_sliding_gains", "orientation_target_invalid", "task_reached_within_3s", "task_fk",
-           "joint_reached_within_3s", "joint_state", "gains_set_sliding", "reaches_with_new_gains", "no_faults"}
+           "joint_reached_within_3s", "joint_state", "path_followed", "gains_set_sliding", "reaches_with_new_gains", "no_faults"}
 ALLOC = {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"}
 REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 EXPECTED = {
