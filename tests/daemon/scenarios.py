@@ -313,7 +313,7 @@ def malformed():
         inject("CONTROL", b"\x01\x02", "size")
         inject("CONTROL", bad_fp(c), "fingerprint")
         for op, ctl, reason in ((0, 0, "invalid"), (99, 0, "invalid"), (4, 17, "invalid"),
-                                (4, msgs.control_t.CONTROLLER_SLIDING, "invalid")):
+                                (4, -1, "invalid")):
             m = H.control(op, ctl)
             m.seq = bus.next_seq("CONTROL")
             inject("CONTROL", m.encode(), reason)
@@ -453,6 +453,236 @@ def control():
         last = bus.commands[-1][1] if len(bus.commands) > n0 else None
         check("sigterm_final_hold", rc == 0 and last is not None and last.mode == msgs.command_t.MODE_HOLD and
               bus.status().mode == S.MODE_HOLD and len(bus.statuses) > s0, (rc, last and last.mode))
+    finally:
+        procs.close()
+
+
+def sliding(arm_name, *extra):
+    """--controller sliding, lockstep, default gains: a 0.3 m position target (Cartesian mode)
+    and a joint target (joint-space mode), each within 3 s simulated; what Sliding cannot use
+    is rejected."""
+    arm = H.arms.load(arm_name)
+    procs = H.Procs()
+    P = arm_name.upper() + "SL"
+    C = msgs.control_t
+    try:
+        start_pair(procs, arm_name, P, "lockstep", d_extra=["--controller", "sliding"] + list(extra))
+        bus = H.Bus(P, keep_commands=False)
+        ok = bus.wait_status(lambda s: s.state_seq >= 0, 20)
+        if not check("status_first", ok, "no STATUS with a state"):
+            return
+        bus.pump(2.5, lambda: bus.infos)
+        info = bus.infos[-1] if bus.infos else None
+        check("info_sliding_gains", info is not None and info.controller == C.CONTROLLER_SLIDING and
+              info.gains.sliding_kd == 160 and info.gains.sliding_lambda == 5,
+              info and (info.controller, info.gains.sliding_kd, info.gains.sliding_lambda))
+        x0, _ = H.ee_pose(arm, bus.state.q)
+        goal = np.asarray(x0) + np.array([0.1, -0.2, -0.2])
+        rej0 = bus.status().rejected_invalid
+        bus.send("TARGET", H.task_target(goal, H.rotz(H.ee_pose(arm, bus.state.q)[1], 0.3),
+                                         dof=(1, 1, 1, 1, 1, 1)))   # orientation: not Sliding's
+        ok = bus.wait_status(lambda s: s.rejected_invalid == rej0 + 1, 5)
+        check("orientation_target_invalid", ok and bus.status().mode == S.MODE_IDLE, bus.status().rejected_invalid)
+        t0 = bus.state.utime
+        tgt = bus.send("TARGET", H.task_target(goal))
+        ok = bus.wait_status(lambda s: s.mode == S.MODE_RUNNING and s.target_seq == tgt.seq and
+                             s.error_pos < 1e-3 and s.state_utime > t0, 60)
+        st = bus.status()
+        FIG["task_reach_sim_s"] = round((st.state_utime - t0) * 1e-6, 3)
+        check("task_reached_within_3s", ok and (st.state_utime - t0) * 1e-6 <= 3.0,
+              f"{(st.state_utime - t0) * 1e-6:.3f} s, error_pos {st.error_pos}")
+        bus.pump(0.3)
+        ep = float(np.linalg.norm(H.ee_pose(arm, bus.state.q)[0] - goal))
+        FIG["task_fk_error_mm"] = round(ep * 1e3, 4)
+        check("task_fk", ep < 1e-3, ep)
+        # joint space: 0.3 rad on every joint, towards 0 (inside every range)
+        q_now = np.array(bus.state.q[:arm.ndof])
+        qg = q_now + np.where(q_now > 0, -0.3, 0.3)
+        t0 = bus.state.utime
+        jt = bus.send("TARGET", H.joint_target(qg))
+        ok = bus.wait_status(lambda s: s.target_seq == jt.seq and s.error_joint < 1e-3 and s.state_utime > t0, 60)
+        st = bus.status()
+        FIG["joint_reach_sim_s"] = round((st.state_utime - t0) * 1e-6, 3)
+        check("joint_reached_within_3s", ok and (st.state_utime - t0) * 1e-6 <= 3.0,
+              f"{(st.state_utime - t0) * 1e-6:.3f} s, error_joint {st.error_joint}")
+        bus.pump(0.3)
+        eq = float(np.max(np.abs(np.array(bus.state.q[:arm.ndof]) - qg)))
+        FIG["joint_error_rad"] = round(eq, 6)
+        check("joint_state", eq < 1e-3, eq)
+        # a position-only PATH back towards the start, followed by Sliding's Cartesian mode
+        xs = H.ee_pose(arm, bus.state.q)[0]
+        p = path_request(xs, x0, max_velocity=0.3)
+        p.start_from_current = True
+        bus.send("PATH", p)
+        devs = []
+        ok = bus.wait_status(lambda s: s.path_seq == p.seq and s.path_steps > 0, 5)
+        end = time.monotonic() + 30
+        while ok and time.monotonic() < end:
+            n0 = len(bus.statuses)
+            bus.pump(0.1)
+            devs += [st.error_pos for _, st in bus.statuses[n0:] if st.path_steps > 0]
+            st = bus.status()
+            if st.path_step >= st.path_steps - 1 and st.error_pos < 1e-3:
+                break
+        st = bus.status()
+        FIG["path_max_deviation_mm"] = round(max(devs) * 1e3, 3) if devs else None
+        check("path_followed", ok and st.path_step >= st.path_steps - 1 and st.error_pos < 1e-3 and devs and
+              max(devs) < 0.01 and np.linalg.norm(H.ee_pose(arm, bus.state.q)[0] - x0) < 1e-3,
+              (st.path_step, st.path_steps, st.error_pos, devs[:5]))
+        # GAINS carry Sliding's gains: a complete set from INFO with kd and lambda changed
+        g = bus.infos[-1].gains
+        g.seq, g.sliding_kd, g.sliding_lambda = 0, 80.0, 8.0
+        g = bus.send("GAINS", g)
+        ok = bus.pump(3, lambda: bus.infos and bus.infos[-1].gains.seq == g.seq and
+                      bus.status().gains_seq == g.seq)
+        gi = bus.infos[-1].gains
+        check("gains_set_sliding", ok and gi.sliding_kd == 80.0 and gi.sliding_lambda == 8.0 and
+              bus.status().gains_seq == g.seq, (gi.seq, gi.sliding_kd, gi.sliding_lambda))
+        x1 = H.ee_pose(arm, bus.state.q)[0] + np.array([0.0, 0.05, 0.05])
+        tgt = bus.send("TARGET", H.task_target(x1))
+        ok = bus.wait_status(lambda s: s.target_seq == tgt.seq and s.error_pos < 1e-3, 30)
+        check("reaches_with_new_gains", ok, bus.status().error_pos)
+        st = bus.status()
+        check("no_faults", st.fault == S.FAULT_NONE and st.mode == S.MODE_RUNNING, (st.fault, st.mode))
+    finally:
+        procs.close()
+
+
+def slideswitch():
+    """UR5, lockstep: OSC -> Sliding -> OSC, each switch while the arm moves: the new controller
+    holds where the arm is, and no torque step exceeds the rate limit (which binds)."""
+    arm = H.arms.load("ur5")
+    procs = H.Procs()
+    P = "SLSW"
+    C = msgs.control_t
+    rate_max = 2000.0
+    try:
+        start_pair(procs, "ur5", P, "lockstep", d_extra=["--tau-rate-max", str(rate_max)])
+        bus = H.Bus(P)
+        t = wait_running_target(bus, arm, P)
+        if not check("running", t is not None, bus.status()):
+            return
+        bus.wait_status(lambda s: s.ee_speed > 0.05, 10)
+        n_switch = len(bus.commands)
+        c = bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_SLIDING))
+        ok = bus.wait_status(lambda s: s.controller == C.CONTROLLER_SLIDING and s.control_seq == c.seq, 5)
+        speed = bus.status().ee_speed
+        FIG["speed_at_switch_to_sliding"] = round(speed, 3)
+        check("switch_sliding_while_moving", ok and bus.status().mode == S.MODE_RUNNING and speed > 0.02, speed)
+        ok = bus.wait_status(lambda s: s.ee_speed < 1e-3 and s.error_joint < 0.05, 20)
+        check("sliding_holds", ok, (bus.status().ee_speed, bus.status().error_joint))
+        x0, _ = H.ee_pose(arm, bus.state.q)
+        goal = np.asarray(x0) + np.array([-0.1, 0.2, 0.2])
+        tgt = bus.send("TARGET", H.task_target(goal))
+        bus.wait_status(lambda s: s.target_seq == tgt.seq and s.ee_speed > 0.05, 10)
+        c = bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC))
+        ok = bus.wait_status(lambda s: s.controller == C.CONTROLLER_OSC and s.control_seq == c.seq, 5)
+        speed = bus.status().ee_speed
+        FIG["speed_at_switch_to_osc"] = round(speed, 3)
+        check("switch_osc_while_moving", ok and bus.status().mode == S.MODE_RUNNING and speed > 0.02, speed)
+        ok = bus.wait_status(lambda s: s.ee_speed < 1e-3 and s.error_pos < 5e-3, 20)
+        check("osc_holds", ok, (bus.status().ee_speed, bus.status().error_pos))
+        worst = torque_steps(bus.commands[n_switch:])
+        FIG["max_torque_step"] = round(worst, 4)
+        check("torque_step_limited", worst <= rate_max * 1e-3 + 1e-9, worst)
+        check("rate_limit_binds", worst > 0.99 * rate_max * 1e-3, worst)
+        check("no_faults", bus.status().fault == S.FAULT_NONE, bus.status().fault)
+    finally:
+        procs.close()
+
+
+def seg_clearance(arm, q, sphere):
+    """Closest approach of the arm's link segments (joint anchors in chain order, then EE: the
+    segments AvoidObstacles acts on) to the sphere's surface, m (< 0: inside), from the
+    generated T of armctl.arms."""
+    q = np.asarray(q)[:arm.ndof]
+    pts = [arm.T(j + ":anchor", q)[:3, 3] for j in arm.joint_names] + [arm.T("EE", q)[:3, 3]]
+    c, r = np.asarray(sphere[:3]), sphere[3]
+    best = 1e300
+    for p1, p2 in zip(pts, pts[1:]):
+        d = p2 - p1
+        dd = float(d @ d)
+        t = 0.0 if dd == 0 else min(1.0, max(0.0, float((c - p1) @ d) / dd))
+        best = min(best, float(np.linalg.norm(c - (p1 + t * d))) - r)
+    return best
+
+
+def obstacle_run(procs, arm, P, goal, sphere, send, seconds, d_extra=()):
+    """One lockstep OSC reach from armsim's start to goal, the clearance to sphere watched on
+    every STATE; send: sphere sent as OBSTACLES first. Returns (bus, clearances)."""
+    import lcm
+    start_pair(procs, arm.name, P, "lockstep", d_extra=d_extra)
+    # a 4 MB socket buffer (net.core.rmem_max here): a Python client behind a lockstep run
+    # otherwise loses states in the kernel
+    bus = H.Bus(P, lc=lcm.LCM(os.environ["LCM_DEFAULT_URL"] + "&recv_buf_size=4194304"), keep_commands=False)
+    # kept raw (decoding and FK after the run) and queued without LCM's default cap of 30
+    # messages per subscription, so a client behind a lockstep run loses none
+    raw = []
+    bus.lc.subscribe(P + "_STATE", lambda ch, data: raw.append(data)).set_queue_capacity(1 << 20)
+    if not bus.wait_status(lambda s: s.state_seq >= 0, 20):
+        return bus, []
+    if send:
+        o = msgs.obstacles_t()
+        o.n = 1
+        o.center = [list(sphere[:3])] + [[0.0] * 3] * 15
+        o.radius = [sphere[3]] + [0.0] * 15
+        bus.send("OBSTACLES", o)
+        bus.pump(2.5, lambda: bus.infos and bus.infos[-1].obstacles.seq == o.seq)
+    k0 = len(raw)
+    t0 = msgs.decode(msgs.state_t, raw[-1]).utime   # the raw queue's own time, not the Bus's
+    bus.send("TARGET", H.task_target(goal))
+    # until the raw queue itself is past the end (the Bus's own STATE queue may run ahead)
+    bus.pump(120, lambda: len(raw) > k0 and msgs.decode(msgs.state_t, raw[-1]).utime - t0 >= seconds * 1e6)
+    states = {}
+    for data in raw[k0:]:
+        s = msgs.decode(msgs.state_t, data)
+        states[s.seq] = s
+    seqs = sorted(k for k in states if states[k].utime >= t0)
+    FIG[P + "_states_seen"] = len(seqs)
+    FIG[P + "_states_run"] = seqs[-1] - seqs[0] + 1 if seqs else 0   # = seen: none missed
+    FIG[P + "_span_s"] = (states[seqs[-1]].utime - t0) * 1e-6 if seqs else 0
+    return bus, [seg_clearance(arm, states[k].q, sphere) for k in seqs]
+
+
+def obstacles():
+    """UR5, lockstep, OSC with the daemon's default gains: a 5 cm sphere at the middle of the
+    EE's straight way to a 0.3 m target. Without OBSTACLES a link segment passes through it;
+    with them every segment stays out of it (every STATE armsim published, through the
+    generated T) and the EE still gets within 1 cm of the target in 3 s. The field's range is
+    --obstacle-threshold 0.08 m: at abr_control's 0.2 the target itself lies in the field
+    (0.10 m from the surface), whose equilibrium is then 11 cm short of it (measured)."""
+    arm = H.arms.load("ur5")
+    x0 = None
+    procs = H.Procs()
+    try:
+        # where armsim starts (its rest posture), for the goal and the sphere
+        x0 = H.ee_pose(arm, arm.q_rest)[0]
+        goal = np.asarray(x0) + np.array([0.1, -0.2, -0.2])
+        sphere = list(0.5 * (np.asarray(x0) + goal)) + [0.05]
+        bus, clear = obstacle_run(procs, arm, "OBS0", goal, sphere, False, 3.0)
+        FIG["plain_deepest_inside_m"] = round(-min(clear), 4) if clear else None
+        check("plain_run_enters_sphere", FIG["OBS0_span_s"] >= 3.0 and clear and min(clear) < -0.01,
+              clear and min(clear))
+        x = H.ee_pose(arm, bus.state.q)[0]
+        check("plain_run_reaches", np.linalg.norm(x - goal) < 1e-3, np.linalg.norm(x - goal))
+        procs.close()
+        procs = H.Procs()
+        bus, clear = obstacle_run(procs, arm, "OBS1", goal, sphere, True, 3.0,
+                                  d_extra=["--obstacle-threshold", "0.08"])
+        info = bus.infos[-1] if bus.infos else None
+        check("obstacles_in_info", info is not None and info.obstacles.n == 1 and
+              abs(info.obstacles.radius[0] - 0.05) < 1e-12, info and info.obstacles.n)
+        FIG["avoid_closest_clearance_m"] = round(min(clear), 4) if clear else None
+        FIG["avoid_states"] = len(clear)
+        check("avoid_every_state_checked", FIG["OBS1_span_s"] >= 3.0 and
+              len(clear) == FIG["OBS1_states_run"], (len(clear), FIG["OBS1_states_run"], FIG["OBS1_span_s"]))
+        check("avoid_segments_outside", clear and min(clear) > 0, clear and min(clear))
+        x = H.ee_pose(arm, bus.state.q)[0]
+        err = float(np.linalg.norm(x - goal))
+        FIG["avoid_ee_error_after_3s_m"] = round(err, 4)
+        check("avoid_gets_near", err < 0.01, err)
+        st = bus.status()
+        check("avoid_no_faults", st.fault == S.FAULT_NONE and st.mode == S.MODE_RUNNING, (st.fault, st.mode))
     finally:
         procs.close()
 
@@ -608,7 +838,7 @@ def alloc(clock):
     out = tempfile.mktemp(prefix="tick-alloc-")
     so = str(H.BUILD / "tests" / "daemon" / "libtick_alloc.so")
     try:
-        d = H.armctld(procs, "ur5", P, clock, env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
+        d = H.armctld(procs, "ur5", P, clock, ["--obstacle-gain", "1"], env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
                                                           "TICK_ALLOC_SKIP": "50"})
         bus = H.Bus(P, keep_commands=False)
         bus.pump(10, lambda: bus.status() is not None)
@@ -643,7 +873,25 @@ def alloc(clock):
         every_channel(x0 + np.array([0.1, -0.2, -0.2]),
                       [(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_JOINT), (C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC),
                        (C.OP_STOP, 0), (C.OP_RESUME, 0), (C.OP_CLEAR_FAULT, 0)])
-        bus.send("TARGET", H.task_target(x0 + np.array([0.1, -0.2, -0.2])))
+        # a small sphere 0.15 m beside the EE, inside the field's range (AvoidObstacles runs its
+        # whole step) but off the way, in a weak field (--obstacle-gain 1: at the default 20 this
+        # wall-clock-paced sequence lets the field swing the UR5's free, light wrist to its
+        # limits now and then, a HOLD this allocation scenario is not about); then Sliding on
+        # both kinds of target, then the list cleared and OSC back for the final reach
+        goal = x0 + np.array([0.1, -0.2, -0.2])
+        o = msgs.obstacles_t()
+        o.n, o.center, o.radius = 1, [list(x0 + np.array([0.0, 0.0, 0.15]))] + [[0.0] * 3] * 15, [0.01] + [0.0] * 15
+        bus.send("TARGET", H.task_target(goal))
+        bus.send("OBSTACLES", o)
+        bus.pump(0.4)
+        bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_SLIDING))
+        bus.send("TARGET", H.task_target(x0))
+        bus.pump(0.3)
+        bus.send("TARGET", H.joint_target(arm.q_rest))
+        bus.pump(0.3)
+        bus.send("CONTROL", H.control(C.OP_SWITCH_CONTROLLER, C.CONTROLLER_OSC))
+        bus.send("OBSTACLES", msgs.obstacles_t())
+        bus.send("TARGET", H.task_target(goal))
         bus.wait_status(lambda s: s.error_pos < 1e-3 and s.mode == S.MODE_RUNNING, 30)
         bus.pump(1.2)   # an INFO at 1 Hz in the window too
         st = bus.status()

@@ -18,6 +18,8 @@ EXAMPLES = sorted((REPO / "core" / "daemon" / "examples").glob("*.conf"))
 REACH = {"status_first", "idle_before_target", "info_published", "reached_status", "reached_within_3s",
          "reached_fk", "status_x_is_ee", "path_accepted", "path_followed", "path_deviation_reported",
          "path_end_fk", "orient_path_followed", "no_rejections", "sigterm_exit_0", "no_undecodable"}
+SLIDING = {"status_first", "info_sliding_gains", "orientation_target_invalid", "task_reached_within_3s", "task_fk",
+           "joint_reached_within_3s", "joint_state", "path_followed", "gains_set_sliding", "reaches_with_new_gains", "no_faults"}
 ALLOC = {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"}
 REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 EXPECTED = {
@@ -40,6 +42,12 @@ EXPECTED = {
                   "stale_without_states", "new_session_accepted", "stale_recovers_by_itself"},
     ("userarm",): {"info_user_model", "user_arm_reaches", "model_differs"},
     ("twoarms",): {"reached_ur5", "reached_jaco2", "own_prefix_ur5", "own_prefix_jaco2"},
+    ("sliding", "ur5"): SLIDING,
+    ("sliding", "jaco2"): SLIDING,
+    ("obstacles",): {"plain_run_enters_sphere", "plain_run_reaches", "obstacles_in_info", "avoid_every_state_checked",
+                     "avoid_segments_outside", "avoid_gets_near", "avoid_no_faults"},
+    ("slideswitch",): {"running", "switch_sliding_while_moving", "sliding_holds", "switch_osc_while_moving",
+                       "osc_holds", "torque_step_limited", "rate_limit_binds", "no_faults"},
     ("alloc", "lockstep"): ALLOC,
     ("alloc", "realtime"): ALLOC,
 }
@@ -78,11 +86,17 @@ def test_help_documents_every_option_and_default_gains():
                 "--ko", "--kv", "--ki", "--vmax", "--null-damping-kv", "--null-rest-kp", "--null-rest-kv",
                 "--rest-q", "--rest-mask", "--joint-kp", "--joint-kv", "--ctrlr-dof", "--tau-max",
                 "--tau-rate-max", "--stale-ms", "--recovery-ticks", "--ramp-ticks", "--limit-margin",
-                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--jitter-histogram", "--quiet"):
+                "--max-overruns", "--sched-fifo", "--mlock", "--duration", "--jitter-histogram", "--quiet",
+                "--sliding-kd", "--sliding-lambda", "--sliding-damping", "--obstacle-threshold", "--obstacle-gain",
+                "--obstacle-max", "--obstacles-in-null-space", "--joint-limits", "--joint-limits-tau",
+                "--joint-limits-gradient"):
         assert opt in p.stdout, opt
     assert "kp 100, ko 100, kv 20" in p.stdout
     assert "(default 10; 0 = off)" in p.stdout          # Damping kv
     assert "Joint controller stiffness (default 100)" in p.stdout
+    assert "Sliding gain on the surface s (default 160" in p.stdout
+    assert "Sliding surface bandwidth lambda (default 5" in p.stdout
+    assert "inertia (default)" in p.stdout
 
 
 @pytest.mark.parametrize("args,says", [
@@ -90,8 +104,11 @@ def test_help_documents_every_option_and_default_gains():
     (["--arm", "ur5", "--kp", "nan"], "--kp: 'nan'"),
     (["--arm", "ur5", "--bogus", "1"], "unknown option '--bogus'"),
     (["--arm", "ur5", "--clock", "fast"], "--clock must be realtime or lockstep, not 'fast'"),
-    (["--arm", "ur5", "--controller", "sliding"], "ENOTSUP"),
-    (["--arm", "ur5", "--controller", "pid"], "--controller must be osc, joint or floating"),
+    (["--arm", "ur5", "--controller", "pid"], "--controller must be osc, joint, sliding or floating"),
+    (["--arm", "ur5", "--sliding-kd", "-3"], "--sliding-kd: '-3' is not a finite number >= 0"),
+    (["--arm", "ur5", "--sliding-damping", "matrix"], "--sliding-damping must be inertia or scalar, not 'matrix'"),
+    (["--arm", "ur5", "--obstacle-threshold", "0"], "--obstacle-threshold: '0' is not a distance > 0"),
+    (["--arm", "ur5", "--joint-limits-tau", "inf"], "--joint-limits-tau: 'inf'"),
     (["--arm", "ur5", "--rate", "0"], "--rate: '0'"),
     (["--arm", "ur5", "--ctrlr-dof", "xq"], "--ctrlr-dof"),
     (["--arm", "ur5", "--tau-max", "1,2"], "--tau-max has 2 values, ur5 has 6 joints"),
@@ -139,7 +156,7 @@ def test_example_configs_run(conf):
 
 
 def test_examples_cover_every_controller():
-    assert {p.stem for p in EXAMPLES} == {"osc", "joint", "floating"}
+    assert {p.stem for p in EXAMPLES} == {"osc", "joint", "sliding", "floating"}
 
 
 @pytest.mark.parametrize("text,says", [
@@ -190,3 +207,64 @@ def test_sched_fifo_not_permitted_is_a_warning():
     assert p.returncode == 0, p.stderr
     assert "warning: SCHED_FIFO 10 not permitted" in p.stderr, p.stderr
     assert "exit after" in p.stderr
+
+
+def _arm_against_header(tmp_path, edit, tag):
+    """libur5.so of the generated ur5.c compiled against a copy of model.h changed by edit
+    (what a stale or foreign build of an arm holds), in its own directory."""
+    header = (REPO / "core" / "include" / "armctl" / "model.h").read_text()
+    changed = edit(header)
+    assert changed != header
+    inc = tmp_path / ("inc_" + tag) / "armctl"
+    inc.mkdir(parents=True)
+    (inc / "model.h").write_text(changed)
+    out = tmp_path / tag
+    out.mkdir()
+    so = out / "libur5.so"
+    subprocess.run(["cc", "-std=c99", "-O0", "-fPIC", "-shared", "-I", str(inc.parent),
+                    "-I", str(BUILD / "arms" / "ur5"), "-o", str(so), str(BUILD / "arms" / "ur5" / "ur5.c"),
+                    "-lm"], check=True, timeout=120)
+    return so
+
+
+def _bump(text):
+    old = "#define ARMCTL_MODEL_ABI_VERSION 1\n"
+    assert old in text
+    return text.replace(old, "#define ARMCTL_MODEL_ABI_VERSION 7\n")
+
+
+def _grow(text):
+    # same version, a field added at the end (what forgetting the bump looks like)
+    return text.replace("\n} armctl_model;", "\n    double added_later;\n} armctl_model;", 1)
+
+
+@pytest.mark.parametrize("tag,edit,says", [
+    ("bumped", _bump, "version 7, struct_size"),
+    ("grown", _grow, "expects version 1"),
+])
+def test_descriptor_of_another_abi_is_refused(tmp_path, tag, edit, says):
+    """The dlopen loader checks abi_version / struct_size before reading anything else."""
+    import ctypes
+    so = _arm_against_header(tmp_path, edit, tag)
+    p = armctld("--arm", str(so), "--lcm-url", "memq://", "--duration", "0.02")
+    assert p.returncode == 2, p.stderr
+    assert "another armctl_model ABI" in p.stderr and says in p.stderr and "ur5_model" in p.stderr, p.stderr
+    # the numbers it names are the library's own and this build's
+    lib = ctypes.CDLL(str(so))
+    ver, size = (ctypes.c_int * 2).in_dll(lib, "ur5_model")
+    assert f"version {ver}, struct_size {size} bytes" in p.stderr, (ver, size, p.stderr)
+    subprocess.run(["cc", "-x", "c", "-std=c99", "-I", str(REPO / "core" / "include"), "-o",
+                         str(tmp_path / "sz"), "-"], input='#include <stdio.h>\n#include "armctl/model.h"\n'
+                        'int main(void){printf("%d", (int)sizeof(armctl_model));return 0;}\n', text=True,
+                        check=True, capture_output=True)
+    ours = subprocess.run([str(tmp_path / "sz")], capture_output=True, text=True, check=True).stdout
+    assert f"expects version 1, {ours} bytes" in p.stderr, p.stderr
+    assert (tag == "grown") == (int(ours) != size) and (tag == "bumped") == (ver == 7)
+
+
+def test_descriptor_of_this_abi_loads(tmp_path):
+    """The same build route with this model.h unchanged loads: the refusal above is the ABI's."""
+    so = _arm_against_header(tmp_path, lambda t: t + "\n", "same")
+    p = armctld("--arm", str(so), "--lcm-url", "memq://", "--duration", "0.02")
+    assert p.returncode == 0, p.stderr
+    assert "ur5 (6 joints" in p.stderr
