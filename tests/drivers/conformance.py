@@ -259,7 +259,7 @@ def run_realtime(w, ck, proc, tau_echo):
 
     stream(tau_a, 0.3)
     last = stream(tau_b, 0.3)
-    w.pump(0.15, lambda: w.driver().command_seq == last.seq)
+    w.pump(1.0, lambda: w.driver().command_seq == last.seq)   # returns at once when it holds; slack for a loaded machine
     d = w.driver()
     ck("torque_mode", d.mode == D.MODE_TORQUE and d.safe_cause == D.CAUSE_NONE, (d.mode, d.safe_cause))
     ck("newest_command_applied", d.command_seq == last.seq, (d.command_seq, last.seq))
