@@ -45,3 +45,21 @@ int armsim_cmd_offer(armsim_cmd_gate *g, const void *buf, size_t len, int64_t no
     g->applied++;
     return ARMSIM_CMD_ACCEPTED;
 }
+
+void armsim_cmd_status(const armsim_cmd_gate *g, int64_t now_us, armlcm_driver_status_t *m)
+{
+    m->command_seq = g->have ? g->newest.seq : -1;
+    m->command_state_seq = g->have ? g->newest.state_seq : -1;
+    m->command_age_us = g->have ? now_us - g->newest_wall_us : -1;
+    m->commands_applied = g->applied;
+    m->commands_duplicate = g->duplicates;
+    m->rejected_size = g->rejected[ARMCTL_MSG_SIZE];
+    m->rejected_fingerprint = g->rejected[ARMCTL_MSG_FINGERPRINT];
+    m->rejected_joint_count = g->rejected[ARMCTL_MSG_JOINT_COUNT];
+    m->rejected_nonfinite = g->rejected[ARMCTL_MSG_NONFINITE];
+    m->rejected_range = g->rejected[ARMCTL_MSG_RANGE];
+    m->rejected_stale = g->rejected[ARMCTL_MSG_STALE];
+    m->rejected_invalid = g->rejected[ARMCTL_MSG_INVALID];
+    m->rejected_order = g->rejected[ARMCTL_MSG_ORDER];
+    m->last_reject_reason = (int8_t)g->last_reason;
+}

@@ -44,4 +44,9 @@ void armsim_cmd_init(armsim_cmd_gate *g, int ndof, int64_t watchdog_us);
 int armsim_cmd_offer(armsim_cmd_gate *g, const void *buf, size_t len, int64_t now_us,
                      int64_t awaited_state_seq);
 
+/* Write the gate's part of a driver_status_t at wall time now_us: command_seq,
+ * command_state_seq, command_age_us (-1 before the first COMMAND), applied and
+ * duplicate counts, rejections per reason and the last reason. */
+void armsim_cmd_status(const armsim_cmd_gate *g, int64_t now_us, armlcm_driver_status_t *m);
+
 #endif
