@@ -142,3 +142,11 @@ bench-sliding: $$(BENCH_SLIDING_BINS) $(BUILD)/libarmctl.so $$(ARM_LIBS_SO)
 	@$(PY) tools/bench/bench_sliding.py $(BENCH_SLIDING_ARMS)
 
 BENCH_RUNS += bench-sliding
+
+# ---- two hosts (issue 22): two_host_state_to_command, bench_daemon's rtt mode
+# across the veth of tests/netns-pair (armctld in the other namespace) beside
+# the same rtt in one namespace, both in this run (tests/twohost/bench_rtt.sh)
+.PHONY: bench-twohost
+bench-twohost: $(BENCH_DAEMON_BIN) $$(ARMCTLD_BIN) $$(ARM_LIBS_SO)
+	@tests/twohost/bench_rtt.sh $(BENCH_DAEMON_BIN) $(ARMCTLD_BIN) 2000
+BENCH_RUNS += bench-twohost
