@@ -32,7 +32,7 @@ SIM_EXTRA = {"reach": [], "realtime": ["--watchdog-ms", "150"]}   # scenarios.py
 
 
 def run_pair(scenario, timeout=120):
-    prefix = "TWO" + scenario[:3].upper()
+    prefix = {"reach": "TWOREACH", "realtime": "TWORT"}[scenario]
     env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
     env.pop("LCM_DEFAULT_URL", None)
     cmd = [str(REPO / "tests" / "netns-pair"),
