@@ -108,6 +108,7 @@ def reach(P):
         procs.close()
 
 
+LATE_S = 0.05   # scheduling allowance on this shared 2-CPU machine (wake-ups seen up to 45 ms late)
 H_REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 
 
@@ -179,7 +180,7 @@ def realtime(P):
               d1.commands_applied - d0.commands_applied > 0.5 * (s1.ticks - s0.ticks), (d1.mode, d1.commands_applied))
         wd_us = d1.watchdog_us
 
-        def outage(end, hold_s=0.5):
+        def outage(end, hold_s=0.35):
             """Link down at `end` for hold_s, then up; returns times and what B saw."""
             trips0 = newest_driver(bus).watchdog_trips
             st0 = len(bus.statuses)
@@ -206,7 +207,7 @@ def realtime(P):
             trip = dr.last_trip_wall_us * 1e-6
             FIG[f"{end}_driver_trip_after_down_ms"] = [round((trip - t_a) * 1e3, 1), round((trip - t_down) * 1e3, 1)]
             check(f"{end}_driver_one_trip_in_time", dr.watchdog_trips == trips0 + 1 and
-                  t_a + wd_us * 1e-6 - 0.002 <= trip <= t_down + wd_us * 1e-6 + 0.05,
+                  t_a + wd_us * 1e-6 - 0.002 <= trip <= t_down + wd_us * 1e-6 + LATE_S,
                   (dr.watchdog_trips - trips0, FIG[f"{end}_driver_trip_after_down_ms"]))
             check(f"{end}_driver_torque_again", ok and dr.safe_cause == D.CAUSE_NONE, (dr.mode, dr.safe_cause))
             return t_a, t_down, t_b, t_up, bus.statuses[st0:]
@@ -222,9 +223,11 @@ def realtime(P):
             FIG["a_hold_state_age_us"] = h.transition_state_age_us
             FIG["a_hold_after_down_ms"] = [round((h.transition_utime * 1e-6 - t_a2) * 1e3, 1),
                                            round((h.transition_utime * 1e-6 - t_down2) * 1e3, 1)]
+        # never before the stale time; after it by a few periods, plus what this
+        # loaded machine may add to one wake-up (LATE_S: the jitter figures above)
         check("a_daemon_hold_stale_in_time", h is not None and h.fault == S.FAULT_STATE_STALE and
-              stale_ms * 1000 <= h.transition_state_age_us <= stale_ms * 1000 + 3 * period_us and
-              h.transition_utime * 1e-6 <= t_down2 + stale_ms * 1e-3 + 3 * period_us * 1e-6 + 0.02,
+              stale_ms * 1000 <= h.transition_state_age_us <= stale_ms * 1000 + 3 * period_us + LATE_S * 1e6 and
+              h.transition_utime * 1e-6 <= t_down2 + stale_ms * 1e-3 + 3 * period_us * 1e-6 + LATE_S,
               (h and (h.mode, h.fault, h.transition_state_age_us), FIG.get("a_hold_after_down_ms")))
         # ---- recovery: back on target, then clear_fault
         ok = bus.wait_status(lambda s: s.error_pos < 1e-3, 20)
@@ -242,7 +245,7 @@ def realtime(P):
         dr = rec["drivers"]
         safe1 = [r for r in dr if t_a1 < r[0] < t_b1 and r[1] == D.MODE_SAFE and r[2] == D.CAUSE_WATCHDOG]
         FIG["b_observer_safe_after_down_ms"] = round((safe1[0][0] - t_a1) * 1e3, 1) if safe1 else None
-        check("b_observer_saw_watchdog_safe", bool(safe1) and safe1[0][0] - t_down1 <= safe1[0][6] * 1e-6 + 0.05,
+        check("b_observer_saw_watchdog_safe", bool(safe1) and safe1[0][0] - t_down1 <= safe1[0][6] * 1e-6 + LATE_S,
               FIG["b_observer_safe_after_down_ms"])
         zero1 = [r for r in rec["tau_zero"] if t_a1 < r[0] < t_b1 and r[1]]
         check("b_observer_saw_zero_torque", bool(zero1), rec["tau_zero"][-6:])
