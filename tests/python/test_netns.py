@@ -252,3 +252,13 @@ def test_pair_usage():
     for args in ([], ["true"], ["true", "--"], ["--", "true"], ["--link", "a", "sideways"]):
         p = _run(PAIR, *args)
         assert p.returncode == 2 and "usage" in p.stderr, args
+
+
+def test_pair_works_unprivileged():
+    # without root (as nobody when this runs as root): unshare -r, the same pair
+    pre = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"] if os.geteuid() == 0 else []
+    out = subprocess.run(pre + [PAIR, "sleep", "10", "--", "sh", "-c",
+                                'ip -o -4 addr show vpb; $ARMCTL_PAIR --exec a ip route'],
+                         capture_output=True, text=True, timeout=30)
+    assert out.returncode == 0, out.stderr
+    assert "169.254.22.2/30" in out.stdout and "224.0.0.0/4 dev vpa" in out.stdout, out.stdout
