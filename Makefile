@@ -5,7 +5,7 @@
 # missing and is a no-op in well under 5 s when everything is present):
 #   make / make all   build everything
 #   make test         build and run every test (cmocka + pytest)
-#   make demo         run the main demo
+#   make demo         run the main demo (the whole stack; make demo-pd: the two-link PD demo)
 #   make bench        run the benchmarks (prints `bench: NAME median_us=...` lines)
 #   make deps         install missing Debian packages and the .venv
 #   make clean        remove the build tree
@@ -66,10 +66,10 @@ BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
-.PHONY: all test demo bench deps clean _all _test _demo _bench
+.PHONY: all test demo demo-pd bench deps clean _all _test _demo _demo-pd _bench
 .DEFAULT_GOAL := all
 
-all test demo bench:
+all test demo demo-pd bench:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory _$@
 

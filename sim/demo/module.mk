@@ -1,5 +1,8 @@
-# sim/demo: `make demo` (two-link vertical arm, PD + gravity comp, MuJoCo plant,
-# OSMesa render) and the g(q)-vs-MuJoCo check program used by tests/python/test_demo.py.
+# sim/demo: `make demo`, the whole stack (armsim + armctld + armctl.demo, a Python
+# client sending three paths to a UR5, inside tests/netns-run; tools/armctl/demo.py),
+# and `make demo-pd`, the first demo (two-link vertical arm, PD + gravity comp,
+# MuJoCo plant, OSMesa render), with the g(q)-vs-MuJoCo check program used by
+# tests/python/test_demo.py.
 # Exported: DEMO_CTRL_OBJ (the PD controller; tools/bench's bench_demo times it),
 # DEMO_ARM (the generated arm's archive), DEMO_CFLAGS.
 DEMO_BIN      := $(BIN)/demo_pd
@@ -24,5 +27,9 @@ $(DEMO_GCHECK): $(BUILD)/sim/demo/demo_gcheck.o $$(DEMO_ARM)
 ALL_TARGETS += $(DEMO_BIN) $(DEMO_GCHECK)
 PYTEST_DEPS += $(DEMO_BIN) $(DEMO_GCHECK)
 
-_demo: $(DEMO_BIN)
-	@mkdir -p out && $(DEMO_BIN) sim/models/demo_vertical2.xml out/demo.png
+# the whole stack: armsim and armctld from _all, the generated ur5, the client
+_demo: _all
+	@mkdir -p out && tests/netns-run $(PY) -m armctl.demo --out out
+
+_demo-pd: $(DEMO_BIN)
+	@mkdir -p out && $(DEMO_BIN) sim/models/demo_vertical2.xml out/demo-pd.png

@@ -187,6 +187,7 @@ class Client:
         self._seq = {}
         self._last = None               # ("target"|"path", seq, joint?)
         self._info_cache = (None, None)
+        self.last_ack = None            # the STATUS that acknowledged the last request
         self._subs = [self._lc.subscribe(self._ch(k), self._on_raw)
                       for k in ("STATE", "INFO", "DRIVER")]
         self._subs.append(self._lc.subscribe(self._ch("STATUS"), self._on_status))
@@ -343,6 +344,7 @@ class Client:
                         continue
                     seen = idx
                     if acked is not None and acked(s, m.seq):
+                        self.last_ack = s
                         return m.seq
                     if s.last_reject_channel == chan and \
                             sum(getattr(s, f) for f in _REJECT_FIELDS) > rejected0:
@@ -351,6 +353,7 @@ class Client:
                     self._cv.release()
                     try:
                         if info_ack(self.info(), m.seq):
+                            self.last_ack = self._statuses[-1][2]
                             return m.seq
                     finally:
                         self._cv.acquire()

@@ -167,8 +167,9 @@ def _start_quat(data, t_accept, req):
         return None
 
 
-def plot(data, out, title=None):
-    """Write the four panels (PANELS) of read_log's data to out (PNG); returns the figure."""
+def plot(data, out, title=None, t_from=None):
+    """Write the four panels (PANELS) of read_log's data to out (PNG), the time axis
+    from t_from (s, control clock; default the whole log); returns the figure."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -227,6 +228,8 @@ def plot(data, out, title=None):
     a.set_xlabel("control clock (s)")
     a.set_title("loop timing (STATUS window)")
     a.legend(loc="upper right", ncol=5, fontsize=8)
+    if t_from is not None:
+        ax[0].set_xlim(t_from, t[-1])
     for a, name in zip(ax, PANELS):
         a.set_gid(name)
         a.grid(True, alpha=0.3)
