@@ -1,4 +1,4 @@
-"""`make demo`: the two-link vertical arm under C PD + gravity compensation.
+"""`make demo-pd`: the two-link vertical arm under C PD + gravity compensation
 
 Runs the demo binary (build tree: $ARMCTL_BUILD) on sim/models/demo_vertical2.xml
 and checks, against independent values:

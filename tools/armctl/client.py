@@ -186,7 +186,6 @@ class Client:
         self._n_status = 0
         self._seq = {}
         self._last = None               # ("target"|"path", seq, joint?)
-        self._info_cache = (None, None)
         self.last_ack = None            # the STATUS that acknowledged the last request
         self._subs = [self._lc.subscribe(self._ch(k), self._on_raw)
                       for k in ("STATE", "INFO", "DRIVER")]
@@ -294,11 +293,7 @@ class Client:
         changes, so this returns the newest one received and waits (up to timeout)
         only when none has arrived yet; TimeoutError then."""
         data = self._fresh_raw("INFO", timeout, fresh=False)
-        cached_data, cached = self._info_cache
-        if cached_data is not data:
-            cached = msgs.normalize(msgs.arm_info_t.decode(data))
-            self._info_cache = (data, cached)
-        return cached
+        return msgs.normalize(msgs.arm_info_t.decode(data))   # a new object: callers may change it
 
     def frame_id(self, name, timeout=1.0):
         """Frame id (target_t.ref_frame) of a frame name from INFO; 'EE' is FRAME_EE (-1)."""

@@ -127,7 +127,9 @@ def run(args):
             sim = procs.start("armsim", [str(bindir / "armsim"), "--arm", args.arm, "--prefix", prefix,
                                          "--clock", "lockstep", "--quiet", "--snapshot", str(snap)])
             dmn = procs.start("armctld", [str(bindir / "armctld"), "--arm", args.arm, "--prefix", prefix,
-                                          "--clock", "lockstep", "--quiet"])
+                                          "--clock", "lockstep", "--quiet", "--stale-ms", "2000"])
+            # (stale timeout 2 s, not lockstep's 0.5 s: a machine loaded enough to pause
+            # the simulator that long should not fault the demo)
         logger = shutil.which("lcm-logger", path="/usr/bin:" + os.environ.get("PATH", ""))
         lg = procs.start("lcm-logger", [logger, "-q", "--force", "-c", f"{prefix}_.*", str(log)])
         c = Client(prefix)
@@ -135,8 +137,11 @@ def run(args):
         lc = lcm.LCM()
         try:
             st = c.status(timeout=10)
-            while st.state_seq < 0:
+            end = time.monotonic() + 20   # armctld may go stale waiting for armsim's first state
+            while (st.state_seq < 0 or st.mode == st.MODE_HOLD) and time.monotonic() < end:
                 st = c.status(timeout=10)
+            if st.fault:
+                c.clear_fault()
             info = c.info(timeout=3)
             arm = arms.load(info.arm_name)
             q = c.state(timeout=2).q

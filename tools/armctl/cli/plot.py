@@ -19,11 +19,12 @@ from .. import msgs
 PANELS = ("position", "errors", "torques", "timing")
 
 
-def _prefix_of(channels):
+def _prefix_of(channels, path):
     pre = sorted(c[:-len("_STATUS")] for c in channels if c.endswith("_STATUS"))
     if not pre:
-        raise UsageError("no <PREFIX>_STATUS channel in the log (was armctld running while "
-                         "lcm-logger recorded?)")
+        raise UsageError(f"{path}: no <PREFIX>_STATUS channel in the log ("
+                         + (f"channels: {', '.join(sorted(channels))}; " if channels else "no events; ")
+                         + "was armctld running while lcm-logger recorded?)")
     if len(pre) > 1:
         raise UsageError(f"several prefixes in the log ({', '.join(pre)}): choose one with --prefix")
     return pre[0]
@@ -50,7 +51,7 @@ def read_log(path, prefix=None):
         pass   # a log cut short by the logger's exit: keep what was read
     finally:
         log.close()
-    prefix = (prefix or _prefix_of(raw)).upper()
+    prefix = (prefix or _prefix_of(raw, path)).upper()
     ch = lambda k: f"{prefix}_{k}"
     if not raw.get(ch("STATUS")):
         raise UsageError(f"{path}: no {ch('STATUS')} messages (channels: {', '.join(sorted(raw)) or 'none'})")
