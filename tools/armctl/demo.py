@@ -207,7 +207,7 @@ def run(args):
     plot(data, out / "tracking.png", title=f"{prefix}: three linear / gaussian paths with orientation, "
                                            "planned vs actual", t_from=t_from)
     print(f"demo: wrote {out / 'tracking.png'}" + (f" and {snap}" if snap.exists() else
-                                                    " (no snapshot: armsim was not started here)"))
+                                                    " (the picture is armsim's --snapshot, written when it exits)"))
     if not args.attach and not snap.exists():
         ok = False
     print(f"demo: {'ok' if ok and len(results) == len(GOALS) else 'FAILED'} in "
