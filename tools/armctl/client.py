@@ -288,6 +288,24 @@ class Client:
                 raise TimeoutError(f"no {self._ch('STATUS')} within {timeout:g} s ({self._hint('STATUS')})")
             return self._statuses[-1][2]
 
+    def latest(self, kind):
+        """(message, age in s) of the newest STATUS, STATE (a State), DRIVER or INFO
+        received so far, without waiting; (None, None) if none has arrived."""
+        kind = kind.upper()
+        with self._cv:
+            if kind == "STATUS":
+                if not self._statuses:
+                    return None, None
+                _, t, m = self._statuses[-1]
+                return m, time.monotonic() - t
+            if kind not in self._raw:
+                return None, None
+            _, t, data = self._raw[kind]
+        m = {"STATE": lambda d: State(msgs.decode(msgs.state_t, d)),
+             "DRIVER": lambda d: msgs.decode(msgs.driver_status_t, d),
+             "INFO": lambda d: msgs.normalize(msgs.arm_info_t.decode(d))}[kind](data)
+        return m, time.monotonic() - t
+
     def info(self, timeout=1.0):
         """The newest INFO (arm_info_t). INFO is re-published at once whenever it
         changes, so this returns the newest one received and waits (up to timeout)

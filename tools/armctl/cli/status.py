@@ -25,6 +25,7 @@ CONTROLLERS = _names(msgs.control_t, "CONTROLLER_")
 DMODES = _names(D, "MODE_")
 CAUSES = _names(D, "CAUSE_")
 CLOCKS = _names(D, "CLOCK_")
+STALE_S = 1.0   # a STATUS / DRIVER older than this is shown as missing (both come at 10 Hz)
 REJ = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
 
 
@@ -36,7 +37,7 @@ def screen(prefix, s, d, now):
     """The view's lines for STATUS s (or None) and DRIVER d (or None)."""
     out = [f"armctl status {prefix}   {time.strftime('%H:%M:%S', time.localtime(now))}"]
     if s is None:
-        out.append(f"daemon: no {prefix}_STATUS yet (is armctld running with --prefix {prefix}?)")
+        out.append(f"daemon: no {prefix}_STATUS for {STALE_S:g} s (is armctld running with --prefix {prefix}?)")
     else:
         from ..client import status_code_name
         fault = FAULTS.get(s.fault, s.fault)
@@ -63,7 +64,7 @@ def screen(prefix, s, d, now):
             f"{CHANNELS.get(s.last_reject_channel, s.last_reject_channel)}",
         ]
     if d is None:
-        out.append(f"driver: no {prefix}_DRIVER yet")
+        out.append(f"driver: no {prefix}_DRIVER for {STALE_S:g} s")
     else:
         out += [
             f"driver      {CLOCKS.get(d.clock, d.clock)} {DMODES.get(d.mode, d.mode)}"
@@ -110,14 +111,15 @@ def run(args):
             sys.stdout.write("\x1b[?25l\x1b[2J")   # hide the cursor, clear once
         while args.count is None or n < args.count:
             t_next = time.monotonic() + args.interval
-            try:
-                s = c.status(timeout=args.interval)
-            except TimeoutError:
-                s = None
-            try:
-                d = c.driver(timeout=0.15)
-            except TimeoutError:
-                d = None
+            if n == 0:   # the first view waits for the first STATUS (up to a second)
+                try:
+                    c.status(timeout=1.0)
+                except TimeoutError:
+                    pass
+            s, s_age = c.latest("STATUS")
+            d, d_age = c.latest("DRIVER")
+            s = s if s is not None and s_age <= STALE_S else None
+            d = d if d is not None and d_age <= STALE_S else None
             if tty:
                 lines = screen(c.prefix, s, d, time.time())
                 sys.stdout.write("\x1b[H" + "".join(l + "\x1b[K\n" for l in lines) + "\x1b[J")
