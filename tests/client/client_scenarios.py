@@ -309,7 +309,8 @@ def fault():
         check("fault_raised", ok, e)
         if ok:
             check("fault_named", e.fault == Fault.STATE_STALE and e.fault.name == "STATE_STALE"
-                  and e.fault_status == 0 and "STATE_STALE" in str(e), (e.fault, e.fault_status, str(e)))
+                  and e.fault_status == 0 and e.fault_status.name == "ARMCTL_OK" and "STATE_STALE" in str(e),
+                  (e.fault, e.fault_status, str(e)))
             check("fault_status_attached", e.status.mode == Mode.HOLD, e.status.mode)
         # a fresh armsim: HOLD recovers by itself (stale), the fault stays latched until clear_fault
         H.armsim(procs, "ur5", P, "lockstep")

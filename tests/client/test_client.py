@@ -200,3 +200,16 @@ def test_lcm_spy_java_types(tmp_path):
     for name in msgs.TYPE_NAMES:
         fp = msgs.TYPES[name]._get_packed_fingerprint().hex().lstrip("0")
         assert got[name] == f"fingerprint={fp} same=true", (name, got[name], fp)
+
+
+def test_fault_error_names_a_controller_error():
+    # FAULT_CONTROLLER_ERROR carries the core's armctl_status: both are named
+    from armctl import msgs
+    from armctl.client import Fault, FaultError
+    s = msgs.status_t()
+    s.mode, s.fault, s.fault_status = s.MODE_HOLD, s.FAULT_CONTROLLER_ERROR, -2
+    e = FaultError(s)
+    assert e.fault == Fault.CONTROLLER_ERROR and e.fault.name == "CONTROLLER_ERROR"
+    assert e.fault_status == -2 and e.fault_status.name == "ARMCTL_ENONFINITE"
+    assert str(e) == "daemon in HOLD: fault CONTROLLER_ERROR (ARMCTL_ENONFINITE)"
+    assert e.status is s

@@ -63,24 +63,37 @@ GAIN_NAMES = ("kp", "ko", "kv", "ki", "use_vmax", "vmax", "null_damping_kv", "nu
 _REJECT_FIELDS = tuple("rejected_" + r.name.lower() for r in Reason if r.name != "NONE")
 
 
-def status_code_name(rc):
-    """Name of an armctl_status code (0 -> 'ARMCTL_OK', -3 -> 'ARMCTL_...'), from the C's table."""
-    if rc == 0:
-        return "ARMCTL_OK"
+_STATUS_CODES = None
+
+
+def status_code(rc):
+    """rc as a named armctl_status (an IntEnum read from libarmctl's constant table:
+    ARMCTL_OK, ARMCTL_EINVAL, ...), or the plain int if the table lacks it."""
+    global _STATUS_CODES
+    if _STATUS_CODES is None:
+        try:
+            from . import _ffi
+            _STATUS_CODES = enum.IntEnum("ArmctlStatus", {
+                k: v for k, v in _ffi.consts().items() if k == "ARMCTL_OK" or k.startswith("ARMCTL_E")})
+        except Exception:   # no libarmctl here: numbers only
+            return rc
     try:
-        from . import _ffi
-        for k, v in _ffi.consts().items():
-            if v == rc and k.startswith("ARMCTL_E"):
-                return k
-    except Exception:   # no libarmctl here: the number alone still says it
-        pass
-    return f"status {rc}"
+        return _STATUS_CODES(rc)
+    except ValueError:
+        return rc
+
+
+def status_code_name(rc):
+    """Name of an armctl_status code (0 -> 'ARMCTL_OK', -1 -> 'ARMCTL_EINVAL', ...)."""
+    c = status_code(rc)
+    return c.name if isinstance(c, enum.IntEnum) else f"status {rc}"
 
 
 class FaultError(RuntimeError):
     """The daemon went to HOLD while waiting. `.fault` is a Fault (IntEnum, named),
-    `.fault_status` the armctl_status behind FAULT_CONTROLLER_ERROR (0 otherwise),
-    `.fault_status_name` its name, `.status` the STATUS that showed it."""
+    `.fault_status` the armctl_status behind FAULT_CONTROLLER_ERROR (ARMCTL_OK
+    otherwise; a named IntEnum, see status_code), `.fault_status_name` its name,
+    `.status` the STATUS that showed it."""
 
     def __init__(self, status):
         self.status = status
@@ -88,7 +101,7 @@ class FaultError(RuntimeError):
             self.fault = Fault(status.fault)
         except ValueError:
             self.fault = status.fault
-        self.fault_status = status.fault_status
+        self.fault_status = status_code(status.fault_status)
         self.fault_status_name = status_code_name(status.fault_status)
         name = getattr(self.fault, "name", str(self.fault))
         super().__init__(f"daemon in HOLD: fault {name}"
