@@ -254,13 +254,22 @@ def calls():
         c2.close()
         c.close()
 
-        # ---- a daemon that publishes STATUS but never acknowledges: the request times out
+        # ---- a daemon that publishes STATUS and INFO but never acknowledges: every
+        # request times out
         fake = FakeStatus("FAKE")
         cf = Client("FAKE")
-        calls_timeout = [raises(TimeoutError, f, timeout=0.3) for f in (cf.stop, cf.resume, cf.clear_fault)]
-        calls_timeout.append(raises(TimeoutError, cf.send_target, [0.1, 0.2, 0.3], timeout=0.3))
-        check("unacknowledged_timeout", all(b[0] for b in calls_timeout) and
-              all("not acknowledged" in str(b[1]) for b in calls_timeout), [str(b[1])[:80] for b in calls_timeout])
+        reqs = {"stop": lambda: cf.stop(timeout=0.3), "resume": lambda: cf.resume(timeout=0.3),
+                "clear_fault": lambda: cf.clear_fault(timeout=0.3),
+                "reset_integrator": lambda: cf.reset_integrator(timeout=0.3),
+                "switch_controller": lambda: cf.switch_controller("joint", timeout=0.3),
+                "send_target": lambda: cf.send_target([0.1, 0.2, 0.3], timeout=0.3),
+                "send_joint_target": lambda: cf.send_joint_target([0.1] * 6, timeout=0.3),
+                "send_path": lambda: cf.send_path([0.1, 0.2, 0.3], 0.3, timeout=0.3),
+                "set_gains": lambda: cf.set_gains(kp=10, timeout=0.3),
+                "set_obstacles": lambda: cf.set_obstacles([([1, 1, 1], 0.1)], timeout=0.3)}
+        res = {k: raises(TimeoutError, f) for k, f in reqs.items()}
+        check("unacknowledged_timeout", all(ok and "not acknowledged" in str(e) for ok, e in res.values()),
+              {k: str(e)[:70] for k, (ok, e) in res.items()})
         cf.close()
         fake.close()
     finally:
@@ -268,7 +277,7 @@ def calls():
 
 
 class FakeStatus:
-    """A STATUS publisher (10 Hz) that acknowledges nothing."""
+    """A STATUS and INFO publisher (10 Hz) that acknowledges nothing."""
 
     def __init__(self, prefix):
         import lcm
@@ -280,10 +289,19 @@ class FakeStatus:
 
     def run(self):
         s = msgs.status_t()
-        s.target_seq = s.path_seq = s.gains_seq = s.control_seq = s.state_seq = -1
+        s.target_seq = s.path_seq = s.gains_seq = s.control_seq = -1
+        s.state_seq = 1
+        info = msgs.arm_info_t()
+        info.arm_name, info.model_path, info.model_hash = "fake", "", ""
+        info.ndof = 6
+        info.joint_names, info.frame_names = [""] * 16, ["EE"] + [""] * 95
+        info.nframes, info.ee_frame = 1, 0
+        info.gains.n, info.gains.seq, info.obstacles.seq = 6, -1, -1
         while not self.stop:
             s.seq += 1
+            info.seq += 1
             self.lc.publish(self.prefix + "_STATUS", s.encode())
+            self.lc.publish(self.prefix + "_INFO", info.encode())
             time.sleep(0.1)
 
     def close(self):
@@ -300,7 +318,7 @@ def fault():
         c = Client(P)
         wait_state(c)
         x0 = arm.Tx("EE", c.state().q)
-        c.send_path(x0 + [0.0, -0.3, -0.2], 0.1)   # ~4 s of simulated time
+        c.send_path(x0 + [0.0, -0.3, -0.2], 0.05)   # ~7 s of simulated time: still moving at the kill
         killer = threading.Timer(0.15, lambda: sim.send_signal(signal.SIGKILL))
         killer.start()
         t0 = time.monotonic()
