@@ -5,7 +5,7 @@
 # missing and is a no-op in well under 5 s when everything is present):
 #   make / make all   build everything
 #   make test         build and run every test (cmocka + pytest)
-#   make demo         run the main demo
+#   make demo         run the main demo (the whole stack; make demo-pd: the two-link PD demo)
 #   make bench        run the benchmarks (prints `bench: NAME median_us=...` lines)
 #   make embedded     cross-build for a Cortex-M7 and report its stack (ARM=NAME; tools/embedded)
 #   make install      static library, headers, arms, armctl.pc into PREFIX (default /usr/local)
@@ -73,7 +73,7 @@ BENCH_RUNS   =
 
 export ARMCTL_BUILD := $(abspath $(BUILD))
 
-.PHONY: all test demo bench embedded install sanitize fuzz deps clean _all _test _demo _bench
+.PHONY: all test demo demo-pd bench embedded install sanitize fuzz deps clean _all _test _demo _demo-pd _bench
 .DEFAULT_GOAL := all
 
 # Builds run JOBS-wide (default: every CPU); `make bench` stays serial so no
@@ -81,7 +81,7 @@ export ARMCTL_BUILD := $(abspath $(BUILD))
 # time (tests/run-all), whatever JOBS is.
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 
-all test demo bench embedded install sanitize fuzz:
+all test demo demo-pd bench embedded install sanitize fuzz:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory $(if $(filter bench,$@),-j1,-j$(JOBS)) _$@
 
