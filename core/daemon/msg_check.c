@@ -382,7 +382,10 @@ int armctl_msg_check_driver_status(const armlcm_driver_status_t *m, int *reason)
                                  m->rejected_size, m->rejected_fingerprint, m->rejected_joint_count,
                                  m->rejected_nonfinite, m->rejected_range, m->rejected_stale,
                                  m->rejected_invalid, m->rejected_order, m->aux_applied,
-                                 m->aux_rejected, m->watchdog_trips, m->lockstep_timeouts };
+                                 m->aux_rejected, m->watchdog_trips, m->lockstep_timeouts,
+                                 m->bus_replies_missing, m->bus_replies_duplicate,
+                                 m->bus_replies_unknown_addr, m->bus_replies_invalid,
+                                 m->bus_error_reports, m->torque_inits };
     int safe = m->mode == ARMLCM_DRIVER_STATUS_T_MODE_SAFE;
     if (m->clock != ARMLCM_DRIVER_STATUS_T_CLOCK_REALTIME &&
         m->clock != ARMLCM_DRIVER_STATUS_T_CLOCK_LOCKSTEP)

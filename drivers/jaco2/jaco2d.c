@@ -257,6 +257,12 @@ static void publish_driver(drv *d, int64_t now)
     m.state_utime = d->seq >= 0 ? d->utime : -1;
     m.steps = d->arm.cycles;
     armsim_cmd_status(g, now, &m);
+    m.bus_replies_missing = d->bus.st.missing;
+    m.bus_replies_duplicate = d->bus.st.duplicate;
+    m.bus_replies_unknown_addr = d->bus.st.unknown_addr;
+    m.bus_replies_invalid = d->bus.st.invalid;
+    m.bus_error_reports = d->bus.st.error_reports;
+    m.torque_inits = d->arm.torque_inits;
     m.aux_applied = d->aux_applied;
     m.aux_rejected = d->aux_rejected;
     m.watchdog_trips = d->trips;

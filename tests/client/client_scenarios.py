@@ -234,8 +234,8 @@ def calls():
                raises(ValueError, c.send_joint_target, [100.0] + [0] * 5),
                raises(ValueError, c.switch_controller, "pid")]
         check("control_bad_arguments", all(b[0] for b in bad), [str(b[1])[:60] for b in bad])
-        ok, e = raises(RejectedError, c.switch_controller, "sliding")
-        check("switch_sliding_rejected", ok and e.reason == Reason.INVALID, e)
+        c.switch_controller("sliding")      # armctld runs Sliding since issue 11 landed
+        check("switch_sliding_acked", c.status().controller == Controller.SLIDING, c.status().controller)
         c.switch_controller("osc")
         check("switch_osc_acked", c.status().controller == Controller.OSC, c.status().controller)
 

@@ -31,7 +31,7 @@ CALLS = {"read_timeouts", "no_daemon_request_timeout", "status_fields", "state_a
          "obstacles_acked", "obstacles_cleared", "obstacles_bad_arguments", "stop_acked", "resume_acked",
          "clear_fault_acked", "reset_integrator_acked", "switch_joint_acked",
          "task_target_rejected_for_joint", "joint_target_reached", "control_bad_arguments",
-         "switch_sliding_rejected", "switch_osc_acked", "second_client_accepted", "superseded",
+         "switch_sliding_acked", "switch_osc_acked", "second_client_accepted", "superseded",
          "second_client_reaches", "first_client_now_order", "unacknowledged_timeout"}
 EXPECTED = {
     ("calls",): CALLS,

@@ -34,6 +34,10 @@
 #define FUZZ_GAINS 5
 #define FUZZ_CONTROL 6
 #define FUZZ_STATUS 7
+#define FUZZ_DRIVER_STATUS 8
+#define FUZZ_SIM_COMMAND 9
+#define FUZZ_HAND 10
+#define FUZZ_OBSTACLES 11
 
 #define die(...) do { fprintf(stderr, "fuzz_msg: " __VA_ARGS__); fputc('\n', stderr); abort(); } while (0)
 
@@ -56,6 +60,14 @@ static int check(const MSG_T *m, int ndof, int nframes, int *reason)
     return armctl_msg_check_control(m, reason);
 #elif FUZZ_ID == FUZZ_STATUS
     return armctl_msg_check_status(m, reason);
+#elif FUZZ_ID == FUZZ_DRIVER_STATUS
+    return armctl_msg_check_driver_status(m, reason);
+#elif FUZZ_ID == FUZZ_SIM_COMMAND
+    return armctl_msg_check_sim_command(m, nframes, reason);   /* nframes stands for the body count */
+#elif FUZZ_ID == FUZZ_HAND
+    return armctl_msg_check_hand(m, ndof, NULL, NULL, NULL, reason);
+#elif FUZZ_ID == FUZZ_OBSTACLES
+    return armctl_msg_check_obstacles(m, reason);
 #else
 #error "FUZZ_ID: unknown type"
 #endif

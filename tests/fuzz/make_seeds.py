@@ -103,6 +103,48 @@ def status():
     return m
 
 
+def driver_status(mode, clock=0):
+    m = msgs.driver_status_t()
+    m.utime, m.seq, m.clock, m.n, m.n_hand, m.mode = 17, 8, clock, 6, 3, mode
+    m.period_us, m.watchdog_us = 1000, 50000
+    m.state_seq = m.command_seq = m.command_state_seq = m.command_age_us = -1
+    m.last_trip_wall_us = m.last_trip_utime = -1
+    m.safe_cause = 1 if mode == msgs.driver_status_t.MODE_SAFE else 0
+    return m
+
+
+def sim_command(op):
+    m = msgs.sim_command_t()
+    m.utime, m.seq, m.op = 19, 9, op
+    if op == msgs.sim_command_t.OP_MARKERS:
+        m.n_markers = 2
+        m.marker_kind = [0, 1] + [0] * 30
+        m.marker_pos = [[0.1, 0.2, 0.3], [0.0, 0.0, 0.5]] + [[0.0] * 3] * 30
+        m.marker_to = [[0.0] * 3, [0.3, 0.0, 0.5]] + [[0.0] * 3] * 30
+        m.marker_radius = [0.02, 0.01] + [0.0] * 30
+    elif op == msgs.sim_command_t.OP_WRENCH:
+        m.wrench_body = 1
+        m.wrench = [1.0, 0.0, 0.0, 0.0, 0.0, 0.1]
+    return m
+
+
+def hand(mode):
+    m = msgs.hand_t()
+    m.utime, m.seq, m.mode = 23, 10, mode
+    if mode == msgs.hand_t.MODE_POSITION:
+        m.n = 3
+        m.q = [0.1, 0.2, 0.3] + [0.0] * 5
+    return m
+
+
+def obstacles(n):
+    m = msgs.obstacles_t()
+    m.utime, m.seq, m.n = 29, 11, n
+    m.center = [[0.3, 0.1 * i, 0.4] for i in range(n)] + [[0.0] * 3] * (16 - n)
+    m.radius = [0.05] * n + [0.0] * (16 - n)
+    return m
+
+
 SEEDS = {
     "fuzz_msg_state": [state(), state(2, True), state(16)],
     "fuzz_msg_command": [command(msgs.command_t.MODE_TORQUE), command(msgs.command_t.MODE_HOLD)],
@@ -112,6 +154,10 @@ SEEDS = {
     "fuzz_msg_gains": [gains(), gains(True)],
     "fuzz_msg_control": [control(op, c) for op in range(1, 6) for c in range(4) if op == 4 or c == 0],
     "fuzz_msg_status": [status()],
+    "fuzz_msg_driver_status": [driver_status(md, c) for md in range(3) for c in range(2)],
+    "fuzz_msg_sim_command": [sim_command(op) for op in (1, 2, 3)],
+    "fuzz_msg_hand": [hand(md) for md in range(4)],
+    "fuzz_msg_obstacles": [obstacles(0), obstacles(1), obstacles(16)],
 }
 SEEDS["fuzz_path"] = SEEDS["fuzz_msg_path_request"] + [
     path(0, 1, 2, True), path(1, 0, 1, True),

@@ -18,7 +18,8 @@ FUZZ_BUILD          ?= $(BUILD)-fuzz
 FUZZ_CC             ?= clang
 FUZZ_SECONDS        ?= 60
 FUZZ_SMOKE_SECONDS  ?= 3
-FUZZ_MSG_TYPES      := state command target path_request gains control status
+FUZZ_MSG_TYPES      := state command target path_request gains control status \
+                       driver_status sim_command hand obstacles
 FUZZ_C_NAMES        := $(addprefix fuzz_msg_,$(FUZZ_MSG_TYPES)) fuzz_path
 FUZZ_C_BINS          = $(addprefix $(BIN)/,$(FUZZ_C_NAMES))
 FUZZ_SAN            := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer

@@ -289,6 +289,11 @@ def sc_faults(ck):
         gravity_stream(w, arm, 2.0)
         r = rate(w, t0)
         ck("torque_mode_kept", torque_mode(w), w.driver().mode)
+        # the bus counters reach clients on DRIVER while the run goes on
+        dd = w.driver()
+        for k in ("bus_replies_missing", "bus_replies_duplicate", "bus_replies_unknown_addr",
+                  "bus_replies_invalid", "bus_error_reports", "torque_inits"):
+            ck(f"driver_{k}", getattr(dd, k) > 0, getattr(dd, k))
         # each lost or late reply costs its cycle the whole reply timeout, and the
         # machine is shared: half the nominal 500 Hz is the floor asked here
         ck("state_rate", r >= 250, f"{r:.1f}/s")
