@@ -1,0 +1,70 @@
+"""armctl-pygame: the pygame driver (planar plant over LCM) and its viewer.
+
+    armctl-pygame --plant threejoint [--clock realtime|lockstep] [--prefix P]
+                  [--integrator rk4|euler] [--substeps N] [--watchdog-ms MS]
+                  [--duration S] [--view | --snapshot FILE]
+"""
+import argparse
+import os
+import sys
+
+
+def parse(argv):
+    ap = argparse.ArgumentParser(prog="armctl-pygame", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--plant", metavar="ARM", required=True,
+                    help="shipped arm name (onejoint, twojoint, threejoint, demo_vertical2) or a model file")
+    ap.add_argument("--prefix", help="LCM channel prefix (default: the arm's name in capitals)")
+    ap.add_argument("--clock", choices=("realtime", "lockstep"), default="realtime")
+    ap.add_argument("--integrator", choices=("rk4", "euler"), default="rk4")
+    ap.add_argument("--substeps", type=int, default=1, help="integrator substeps per 1 ms period")
+    ap.add_argument("--watchdog-ms", type=float, default=50.0,
+                    help="realtime: COMMAND silence before the safe action; lockstep: re-publish timeout")
+    ap.add_argument("--damping", type=float, default=20.0, help="joint damping of the safe action, N.m.s/rad")
+    ap.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds (0: run)")
+    ap.add_argument("--url", default=None, help="LCM URL (default: $LCM_DEFAULT_URL)")
+    ap.add_argument("--quiet", action="store_true")
+    a = ap.parse_args(argv)
+    if a.substeps < 1:
+        ap.error(f"--substeps must be >= 1, not {a.substeps}")
+    if not a.watchdog_ms > 0:
+        ap.error(f"--watchdog-ms must be > 0, not {a.watchdog_ms}")
+    if not a.damping >= 0:
+        ap.error(f"--damping must be >= 0, not {a.damping}")
+    if not a.duration >= 0:
+        ap.error(f"--duration must be >= 0, not {a.duration}")
+    return a
+
+
+def load_arm(spec):
+    from armctl import arms
+    try:
+        return arms.load(spec)
+    except Exception as e:   # unknown name, unreadable or non-model file: one clear line
+        raise SystemExit(f"armctl-pygame: --plant {spec}: {e}") from None
+
+
+def main(argv=None):
+    a = parse(sys.argv[1:] if argv is None else argv)
+    import lcm
+    from .driver import Driver
+    from .plant import Plant
+    arm = load_arm(a.plant)
+    prefix = (a.prefix or arm.name).upper()
+    try:
+        lc = lcm.LCM(a.url) if a.url else lcm.LCM()
+    except Exception as e:
+        raise SystemExit(f"armctl-pygame: cannot open LCM ({a.url or os.environ.get('LCM_DEFAULT_URL', 'default URL')}): {e}") \
+            from None
+    plant = Plant(arm, dt=0.001, integrator=a.integrator, substeps=a.substeps, safe_damping=a.damping)
+    drv = Driver(plant, lc, prefix, lockstep=a.clock == "lockstep", watchdog_ms=a.watchdog_ms,
+                 duration=a.duration)
+    drv.install_signals()
+    if not a.quiet:
+        print(f"armctl-pygame: {arm.name} ({arm.ndof} joints), {a.clock} clock, {a.integrator} x{a.substeps}, "
+              f"channels {drv.ch_state} / {prefix}_COMMAND", file=sys.stderr)
+    drv.run()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

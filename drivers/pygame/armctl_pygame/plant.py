@@ -1,0 +1,89 @@
+"""The planar plant of armctl-pygame: integrates q'' = M^-1 (tau - C dq - g)
+with the generated dynamics (armctl.arms, the C; nothing re-derived here).
+
+Plant model (what MuJoCo 2.2 simulates for the same MJCF, minus contacts and
+joint-limit constraints, which the planar models do not rely on):
+    (M(q) + diag(armature)) q'' = clamp(tau) - Cdq(q, dq) - g(q) - diag(damping) dq
+Torque is clamped to the model's tau_max (MuJoCo's ctrlrange with gear 1).
+The safe action is zero torque plus `safe_damping` on every joint, as armsim.
+
+Integrators:
+  euler  MuJoCo's mj_Euler: semi-implicit (dq first, then q with the new dq)
+         with the damping implicit, (M + A + h D) qacc = f_without_damping -
+         D dq; with one substep it follows armsim step for step.
+  rk4    classical Runge-Kutta 4 on (q, dq), damping explicit.
+"""
+import numpy as np
+
+from armctl import linalg
+
+
+class Plant:
+    """One arm's state and step. `arm` is an armctl.arms.Arm."""
+
+    def __init__(self, arm, dt=0.001, integrator="rk4", substeps=1, safe_damping=20.0):
+        if integrator not in ("rk4", "euler"):
+            raise ValueError(f"unknown integrator {integrator!r}; expected rk4 or euler")
+        if substeps < 1:
+            raise ValueError(f"substeps must be >= 1, not {substeps}")
+        self.arm = arm
+        self.n = arm.ndof
+        self.dt = dt
+        self.integrator = integrator
+        self.substeps = substeps
+        self.safe_damping = safe_damping
+        self.frame = arm.ee_frame
+        self.tau_max = np.where(np.isfinite(arm.tau_max) & (arm.tau_max > 0), arm.tau_max, np.inf)
+        self.reset()
+
+    def reset(self, q=None, dq=None):
+        self.q = np.array(self.arm.q_rest if q is None else q, dtype=float)
+        self.dq = np.zeros(self.n) if dq is None else np.array(dq, dtype=float)
+        self.tau_applied = np.zeros(self.n)
+        self.t = 0.0
+
+    def _terms(self, q, dq):
+        _, _, M, g, c = self.arm.osc_terms(self.frame, q, dq)
+        M[np.diag_indices(self.n)] += self.arm.armature
+        return M, g, c
+
+    def _acc(self, q, dq, tau, damp):
+        M, g, c = self._terms(q, dq)
+        return linalg.cholesky_solve(M, tau - c - g - damp * dq)
+
+    def step(self, tau):
+        """One period with joint torque tau (None: the safe action). Returns the applied torque."""
+        if tau is None:
+            u = np.zeros(self.n)
+            damp = self.arm.damping + self.safe_damping
+        else:
+            u = np.clip(np.asarray(tau[:self.n], dtype=float), -self.tau_max, self.tau_max)
+            damp = self.arm.damping
+        h = self.dt / self.substeps
+        q, dq = self.q, self.dq
+        for _ in range(self.substeps):
+            if self.integrator == "euler":
+                M, g, c = self._terms(q, dq)
+                M[np.diag_indices(self.n)] += h * damp
+                a = linalg.cholesky_solve(M, u - c - g - damp * dq)
+                dq = dq + h * a
+                q = q + h * dq
+            else:
+                k1q, k1v = dq, self._acc(q, dq, u, damp)
+                k2q = dq + 0.5 * h * k1v
+                k2v = self._acc(q + 0.5 * h * k1q, k2q, u, damp)
+                k3q = dq + 0.5 * h * k2v
+                k3v = self._acc(q + 0.5 * h * k2q, k3q, u, damp)
+                k4q = dq + h * k3v
+                k4v = self._acc(q + h * k3q, k4q, u, damp)
+                q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+                dq = dq + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        self.q, self.dq = q, dq
+        self.tau_applied = u
+        self.t += self.dt
+        return u
+
+    def energy(self):
+        """Kinetic energy 1/2 dq' (M + A) dq (for the physics tests; no potential term)."""
+        M, _, _ = self._terms(self.q, self.dq)
+        return 0.5 * float(self.dq @ M @ self.dq)
