@@ -23,6 +23,10 @@ DRIVERS = {
     # an arm with joints off its chain (the hand, held by armsim's PD)
     "armsim-jaco2": ([str(ARMSIM), "--arm", "jaco2", "--prefix", "{prefix}", "--clock", "{clock}",
                       "--watchdog-ms", "{watchdog_ms}", "--quiet"], ["--tau-echo"]),
+    # the pygame driver's planar plant (drivers/pygame)
+    "pygame-threejoint": ([sys.executable, "-m", "armctl_pygame.main", "--plant", "threejoint",
+                           "--prefix", "{prefix}", "--clock", "{clock}", "--watchdog-ms", "{watchdog_ms}",
+                           "--quiet"], ["--tau-echo"]),
 }
 # The script reads the watchdog time from DRIVER. Realtime runs with 150 ms
 # rather than the default 50: the test streams COMMANDs from Python every

@@ -45,9 +45,12 @@ def load_arm(spec):
 
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
-    import lcm
-    from .driver import Driver
-    from .plant import Plant
+    try:
+        import lcm
+        from .driver import Driver
+        from .plant import Plant
+    except (ImportError, OSError) as e:   # armctl's C library not built, lcm missing
+        raise SystemExit(f"armctl-pygame: {e}") from None
     arm = load_arm(a.plant)
     prefix = (a.prefix or arm.name).upper()
     try:
