@@ -32,3 +32,62 @@ def test_reach_lockstep_through_armctld():
     assert out["reached"], out
     assert out["error_m"] < 1e-3 and out["rc"] == [0, 0], out
     assert p.returncode == 0
+
+
+@pytest.mark.parametrize("arm,integ,tol", [("demo_vertical2", "euler", 1e-8), ("threejoint", "euler", 1e-8),
+                                           ("threejoint", "rk4", 1e-4)])
+def test_plant_follows_armsim(arm, integ, tol):
+    """Same seeded torque sequence (with a step past the torque limit) for 2 s:
+    euler x1 is MuJoCo's integrator to rounding, RK4 within its truncation error."""
+    p, out = netns(REPO / "tests" / "pygame" / "vs_armsim.py", arm, integ, 1)
+    assert "error" not in out and out["steps"] == 2000, out
+    assert out["max_tau_over_limit"] > 1.1, out       # clamping was exercised
+    assert out["moved_rad"] > 0.05, out               # the arm really moved
+    assert out["max_dq_rad"] <= tol, out
+
+
+def run(plant, steps, tau):
+    for _ in range(steps):
+        plant.step(tau(plant))
+    return plant
+
+
+def test_energy_conserved_rk4():
+    """tau = 0, no gravity in the arm's plane (twojoint): kinetic energy drifts <= 1e-6 over 10 s."""
+    arm = arms.load("twojoint")
+    assert np.allclose(arm.g(arm.q_rest), 0) and np.allclose(arm.g(arm.q_rest + 0.7), 0)
+    p = Plant(arm, integrator="rk4")
+    p.reset(dq=np.ones(arm.ndof))
+    e0 = p.energy()
+    zero = np.zeros(arm.ndof)
+    drift = 0.0
+    for _ in range(10):
+        run(p, 1000, lambda pl: zero)
+        drift = max(drift, abs(p.energy() - e0) / e0)
+    assert drift <= 1e-6, drift
+    assert np.max(np.abs(p.q - arm.q_rest)) > 1.0   # it moved
+
+
+@pytest.mark.parametrize("name", ["onejoint", "demo_vertical2"])
+def test_gravity_compensation_holds_and_zero_torque_falls(name):
+    """From 0.3 rad off the rest pose (onejoint rests upright, where g = 0):
+    tau = g(q) holds it within 1e-6 rad for 10 s; tau = 0 lets it fall."""
+    arm = arms.load(name)
+    q0 = arm.q_rest + 0.3
+    p = Plant(arm)
+    p.reset(q=q0)
+    run(p, 10000, lambda pl: arm.g(pl.q))
+    assert np.max(np.abs(p.q - q0)) <= 1e-6, p.q - q0
+    f = Plant(arm)
+    f.reset(q=q0)
+    run(f, 1000, lambda pl: np.zeros(arm.ndof))
+    assert np.max(np.abs(f.q - q0)) > 0.05, f.q - q0   # it falls
+
+
+def test_bad_arguments_are_one_line_errors():
+    for args, want in ((["--plant", "nosuch_arm"], "--plant nosuch_arm"),
+                       (["--plant", "onejoint", "--substeps", "0"], "--substeps"),
+                       (["--plant", "onejoint", "--integrator", "verlet"], "--integrator")):
+        p = subprocess.run([sys.executable, "-m", "armctl_pygame.main"] + args, capture_output=True,
+                           text=True, timeout=60, env=dict(os.environ, ARMCTL_BUILD=str(BUILD)))
+        assert p.returncode != 0 and want in p.stderr and "Traceback" not in p.stderr, (args, p.stderr)
