@@ -47,6 +47,12 @@ def main():
                                "--clock", "lockstep", "--quiet"], stderr=subprocess.PIPE, text=True)]
     out = {"reached": False}
     goal = np.array([a.x, a.y])
+    # the TARGET on the wire (a click lands on a pixel: that point is the goal)
+    import lcm
+    from armctl import msgs
+    wire = lcm.LCM()
+    sent = []
+    wire.subscribe(f"{prefix}_TARGET", lambda ch, d: sent.append(msgs.decode(msgs.target_t, d)))
     try:
         with client.Client(prefix) as c:
             c.state(timeout=10.0)
@@ -55,6 +61,14 @@ def main():
             t0 = time.monotonic()
             best = None
             while time.monotonic() - t0 < a.timeout:
+                wire.handle_timeout(0)
+                if a.viewer_click:
+                    if not sent:
+                        time.sleep(0.02)
+                        continue
+                    goal = np.array(sent[-1].position[:2])
+                    out["target"] = goal.tolist()
+                    out["target_dof"] = list(sent[-1].ctrlr_dof)
                 s = c.state(timeout=2.0)
                 q = np.array(s.q[:arm.ndof])
                 err = float(np.linalg.norm(arm.Tx("EE", q)[:2] - goal))
@@ -69,9 +83,16 @@ def main():
                 # the viewer writes its snapshot on exit, after the arm got there
                 time.sleep(0.5)
     finally:
-        for p in procs:
+        # the daemon first: a lockstep plant then freezes where it is, and the
+        # viewer's last frame still shows the daemon's last STATUS (not a HOLD
+        # for a plant that went away)
+        for p in reversed(procs):
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                pass
         out["rc"] = []
         for p in procs:
             try:

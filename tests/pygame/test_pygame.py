@@ -91,3 +91,33 @@ def test_bad_arguments_are_one_line_errors():
         p = subprocess.run([sys.executable, "-m", "armctl_pygame.main"] + args, capture_output=True,
                            text=True, timeout=60, env=dict(os.environ, ARMCTL_BUILD=str(BUILD)))
         assert p.returncode != 0 and want in p.stderr and "Traceback" not in p.stderr, (args, p.stderr)
+
+
+def test_click_in_viewer_reaches_and_snapshot_shows_it(tmp_path):
+    """A click injected into pygame's event queue (headless) becomes a TARGET
+    through armctl.client; the threejoint arm reaches it within 1 mm; the frame
+    written afterwards shows the end effector and the target cross there."""
+    import pygame
+    from armctl_pygame.viewer import EE, LINK, TARGET, View
+    png = tmp_path / "reach.png"
+    p, out = netns(REPO / "tests" / "pygame" / "reach.py", "threejoint", 1.5, 1.5, "--viewer-click",
+                   "--snapshot", png)
+    assert out["reached"] and out["rc"] == [0, 0], out
+    assert out["target_dof"] == [True, True, False, False, False, False], out
+    assert np.linalg.norm(np.array(out["target"]) - 1.5) < 0.05, out   # the clicked pixel's point
+    img = pygame.image.load(str(png))
+    arm = arms.load("threejoint")
+    v = View(arm, "xy")
+    q = np.array(out["q"])
+    tx, ty = v.px(np.r_[out["target"], 0.0])
+    ex, ey = v.px(arm.Tx("EE", q))
+    assert abs(ex - tx) <= 1 and abs(ey - ty) <= 1, ((ex, ey), (tx, ty))
+    assert tuple(img.get_at((ex, ey)))[:3] == EE
+    # the cross's arms stick out of the EE dot
+    assert any(tuple(img.get_at((tx + d, ty + d)))[:3] == TARGET for d in (7, 8)), [
+        tuple(img.get_at((tx + d, ty + d))) for d in range(9)]
+    # a link: the middle of the last link is drawn
+    mid = v.px(0.5 * (arm.Tx("joint2:anchor", q) + arm.Tx("EE", q)))
+    assert tuple(img.get_at(mid))[:3] == LINK
+    # and the background far from the arm
+    assert tuple(img.get_at((5, 630)))[:3] == (255, 255, 255)

@@ -23,6 +23,15 @@ def parse(argv):
     ap.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds (0: run)")
     ap.add_argument("--url", default=None, help="LCM URL (default: $LCM_DEFAULT_URL)")
     ap.add_argument("--quiet", action="store_true")
+    v = ap.add_argument_group("viewer (its own process; headless without $DISPLAY)")
+    v.add_argument("--view", action="store_true", help="open the viewer next to the plant")
+    v.add_argument("--view-only", action="store_true",
+                   help="no plant: watch <PREFIX>_STATE of another driver (e.g. armsim's ur5) with --plant's model")
+    v.add_argument("--plane", choices=("xy", "xz", "yz"), help="projection (default: the arm's own plane)")
+    v.add_argument("--snapshot", metavar="PNG", help="write the last frame on exit (implies --view)")
+    v.add_argument("--record", metavar="DIR", help="write every frame as DIR/frameNNNNNN.png (implies --view)")
+    v.add_argument("--click", metavar="U,V", help="inject one click at that point (tests, demos)")
+    v.add_argument("--fps", type=float, default=30.0)
     a = ap.parse_args(argv)
     if a.substeps < 1:
         ap.error(f"--substeps must be >= 1, not {a.substeps}")
@@ -32,7 +41,19 @@ def parse(argv):
         ap.error(f"--damping must be >= 0, not {a.damping}")
     if not a.duration >= 0:
         ap.error(f"--duration must be >= 0, not {a.duration}")
+    if not a.fps > 0:
+        ap.error(f"--fps must be > 0, not {a.fps}")
+    if a.snapshot or a.record or a.click:
+        a.view = True
     return a
+
+
+def viewer_args(a, prefix):
+    out = ["--arm", a.plant, "--prefix", prefix, "--fps", str(a.fps)]
+    for k in ("plane", "snapshot", "record", "click"):
+        if getattr(a, k):
+            out += ["--" + k, getattr(a, k)]
+    return out
 
 
 def load_arm(spec):
@@ -53,6 +74,9 @@ def main(argv=None):
         raise SystemExit(f"armctl-pygame: {e}") from None
     arm = load_arm(a.plant)
     prefix = (a.prefix or arm.name).upper()
+    if a.view_only:
+        from . import viewer
+        return viewer.main(viewer_args(a, prefix) + (["--duration", str(a.duration)] if a.duration else []))
     try:
         lc = lcm.LCM(a.url) if a.url else lcm.LCM()
     except Exception as e:
@@ -65,7 +89,21 @@ def main(argv=None):
     if not a.quiet:
         print(f"armctl-pygame: {arm.name} ({arm.ndof} joints), {a.clock} clock, {a.integrator} x{a.substeps}, "
               f"channels {drv.ch_state} / {prefix}_COMMAND", file=sys.stderr)
-    drv.run()
+    view = None
+    if a.view:
+        import subprocess
+        view = subprocess.Popen([sys.executable, "-m", "armctl_pygame.viewer"] + viewer_args(a, prefix))
+    try:
+        drv.run()
+    finally:
+        if view is not None:
+            if view.poll() is None:
+                view.terminate()
+            try:
+                view.wait(10)
+            except subprocess.TimeoutExpired:
+                view.kill()
+                view.wait()
     return 0
 
 

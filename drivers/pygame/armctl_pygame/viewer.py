@@ -1,0 +1,263 @@
+"""The viewer of armctl-pygame: draws any arm's STATE over LCM (links, joints,
+target, obstacles from the daemon's INFO, time, mode and fault from STATUS) as
+a projection on a plane, and turns mouse clicks into TARGETs (armctl.client).
+
+It runs in its own process (armctl-pygame --view starts it next to the plant),
+so drawing never slows the plant. Headless (SDL_VIDEODRIVER=dummy, the default
+without $DISPLAY) it draws the same frames; --snapshot writes the last one as a
+PNG on exit, --record DIR every frame.
+
+Input: click = TARGET at that point, ctrlr_dof the plane's two axes; arrow keys
+(left/right) with a target add the orientation angle about the plane's normal
+(ctrlr_dof + gamma, as abr_control's force_osc_xyg); shift+click moves obstacle 0
+(OBSTACLES); space toggles STOP / RESUME; q or Esc quits."""
+import argparse
+import os
+import signal
+import sys
+import threading
+import time
+
+import numpy as np
+
+AXES = {"x": 0, "y": 1, "z": 2}
+SIZE = (640, 640)
+BG, LINK, JOINT, EE, TARGET, OBST, TEXT = ((255, 255, 255), (40, 90, 200), (30, 30, 30), (0, 160, 0),
+                                           (220, 30, 30), (255, 170, 0), (0, 0, 0))
+
+
+def choose_plane(arm):
+    """The two world axes along which the arm's frames spread most (a planar arm's plane)."""
+    rng = np.random.default_rng(0)
+    pts = []
+    for _ in range(64):
+        q = arm.q_rest + rng.uniform(-1.5, 1.5, arm.ndof)
+        pts += [arm.Tx(f, q) for f in arm.frames]
+    spread = np.ptp(np.array(pts), axis=0)
+    a, b = sorted(np.argsort(spread)[-2:])
+    return "xyz"[a] + "xyz"[b]
+
+
+def reach(arm):
+    rng = np.random.default_rng(1)
+    r = 0.0
+    for _ in range(64):
+        q = arm.q_rest + rng.uniform(-3, 3, arm.ndof)
+        r = max(r, max(float(np.linalg.norm(arm.Tx(f, q))) for f in arm.frames))
+    return max(r, 1e-3)
+
+
+class View:
+    """World <-> pixel mapping on the plane (u, v) = world axes (a, b); v points up."""
+
+    def __init__(self, arm, plane):
+        self.a, self.b = AXES[plane[0]], AXES[plane[1]]
+        self.normal = 3 - self.a - self.b
+        self.scale = 0.45 * min(SIZE) / reach(arm)   # px per m: the whole reach fits
+        self.c = (SIZE[0] / 2, SIZE[1] / 2)
+
+    def px(self, p):
+        return (int(round(self.c[0] + self.scale * p[self.a])), int(round(self.c[1] - self.scale * p[self.b])))
+
+    def world(self, pix):
+        p = np.zeros(3)
+        p[self.a] = (pix[0] - self.c[0]) / self.scale
+        p[self.b] = (self.c[1] - pix[1]) / self.scale
+        return p
+
+
+class Viewer:
+    def __init__(self, arm, prefix, plane=None, snapshot=None, record=None, click=None, fps=30.0):
+        import pygame
+        from armctl import client, msgs
+        self.pg = pygame
+        self.msgs = msgs
+        self.arm = arm
+        self.plane = plane or choose_plane(arm)
+        self.view = View(arm, self.plane)
+        self.snapshot, self.record = snapshot, record
+        self.click = click          # world point to click at once the first STATE is drawn
+        self.fps = fps
+        self.client = client.Client(prefix)
+        self.target = None          # world point of the newest TARGET we sent
+        self.gamma = 0.0
+        self.obstacle = None
+        self.stopped = False
+        self.stop = False
+        self.frames = 0
+        self.t_first = None
+        self.sent = []              # (what, ok or error text) of requests, for --verbose
+        self.chain = [f for f, k in zip(arm.frames, arm.frame_kinds) if k in ("joint", "site")]
+        pygame.init()
+        self.screen = pygame.display.set_mode(SIZE)
+        pygame.display.set_caption(f"armctl-pygame {arm.name} ({prefix})")
+        self.font = pygame.font.Font(None, 22)
+
+    # ---- requests go through armctl.client in a thread: its acks never stall drawing
+    def _request(self, what, fn):
+        def go():
+            try:
+                fn()
+                self.sent.append((what, "ok"))
+            except Exception as e:   # a rejected or unacknowledged request: shown, not fatal
+                self.sent.append((what, str(e)))
+        threading.Thread(target=go, daemon=True).start()
+
+    def send_target(self, p):
+        self.target = p
+        dof = [0] * 6
+        dof[self.view.a] = dof[self.view.b] = 1
+        if self.gamma:
+            dof[3 + self.view.normal] = 1
+            abg = [0.0, 0.0, 0.0]
+            abg[self.view.normal] = self.gamma
+            self._request("target", lambda: self.client.send_target(p.tolist(), abg=abg, ctrlr_dof=dof))
+        else:
+            self._request("target", lambda: self.client.send_target(p.tolist(), ctrlr_dof=dof))
+
+    def move_obstacle(self, p):
+        r = 20.0 / self.view.scale   # 20 px
+        self.obstacle = (p, r)
+        self._request("obstacles", lambda: self.client.set_obstacles([list(p) + [r]]))
+
+    def toggle_stop(self):
+        self.stopped = not self.stopped
+        self._request("stop" if self.stopped else "resume",
+                      self.client.stop if self.stopped else self.client.resume)
+
+    def handle(self, ev):
+        pg = self.pg
+        if ev.type == pg.QUIT or (ev.type == pg.KEYDOWN and ev.key in (pg.K_ESCAPE, pg.K_q)):
+            self.stop = True
+        elif ev.type == pg.MOUSEBUTTONDOWN and ev.button == 1:
+            p = self.view.world(ev.pos)
+            if pg.key.get_mods() & pg.KMOD_SHIFT or getattr(ev, "shift", False):
+                self.move_obstacle(p)
+            else:
+                self.send_target(p)
+        elif ev.type == pg.KEYDOWN and ev.key == pg.K_SPACE:
+            self.toggle_stop()
+        elif ev.type == pg.KEYDOWN and ev.key in (pg.K_LEFT, pg.K_RIGHT) and self.target is not None:
+            self.gamma += 0.1 if ev.key == pg.K_LEFT else -0.1
+            self.send_target(self.target)
+
+    # ---- drawing
+    def draw(self):
+        pg, v, scr = self.pg, self.view, self.screen
+        scr.fill(BG)
+        st, _ = self.client.latest("STATE")
+        status, _ = self.client.latest("STATUS")
+        info, _ = self.client.latest("INFO")
+        if info is not None:
+            for i in range(info.obstacles.n):
+                c, r = info.obstacles.center[i], info.obstacles.radius[i]
+                pg.draw.circle(scr, OBST, v.px(c), max(2, int(r * v.scale)))
+        if self.target is not None:
+            x, y = v.px(self.target)
+            pg.draw.line(scr, TARGET, (x - 8, y - 8), (x + 8, y + 8), 3)
+            pg.draw.line(scr, TARGET, (x - 8, y + 8), (x + 8, y - 8), 3)
+        lines = [f"{self.arm.name}  plane {self.plane}"]
+        if st is not None and st.n == self.arm.ndof:
+            pts = [v.px(np.zeros(3))] + [v.px(self.arm.Tx(f, st.q)) for f in self.chain]
+            pg.draw.lines(scr, LINK, False, pts, 6)
+            for p in pts[:-1]:
+                pg.draw.circle(scr, JOINT, p, 7)
+            pg.draw.circle(scr, EE, pts[-1], 6)
+            lines.append(f"t {st.utime / 1e6:8.3f} s")
+        else:
+            lines.append("waiting for STATE" if st is None else f"STATE has {st.n} joints, not {self.arm.ndof}")
+        if status is not None:
+            S = self.msgs.status_t
+            mode = next((k[5:] for k in dir(S) if k.startswith("MODE_") and getattr(S, k) == status.mode), "?")
+            fault = next((k[6:] for k in dir(S) if k.startswith("FAULT_") and getattr(S, k) == status.fault), "?")
+            lines.append(f"mode {mode}  fault {fault}  |e| {status.error_pos * 1e3:.1f} mm")
+        if self.t_first is not None and self.frames > 1:
+            lines.append(f"{self.frames / (time.monotonic() - self.t_first):.0f} fps")
+        for i, s in enumerate(lines):
+            scr.blit(self.font.render(s, True, TEXT), (8, 8 + 20 * i))
+        pg.display.flip()
+        return st
+
+    def save(self, path):
+        self.pg.image.save(self.screen, path)
+
+    def run(self, duration=0.0):
+        pg = self.pg
+        period = 1.0 / self.fps
+        t0 = time.monotonic()
+        nxt = t0
+        while not self.stop and (duration <= 0 or time.monotonic() - t0 < duration):
+            for ev in pg.event.get():
+                self.handle(ev)
+            st = self.draw()
+            if self.t_first is None:
+                self.t_first = time.monotonic()
+            self.frames += 1
+            if self.record:
+                self.save(os.path.join(self.record, f"frame{self.frames:06d}.png"))
+            if self.click is not None and st is not None:
+                # an injected click, as a user's: through pygame's event queue
+                pos = self.view.px(self.click)
+                pg.event.post(pg.event.Event(pg.MOUSEBUTTONDOWN, pos=pos, button=1))
+                self.click = None
+            nxt += period
+            time.sleep(max(0.0, nxt - time.monotonic()))
+        if self.snapshot:
+            self.draw()
+            self.save(self.snapshot)
+        elapsed = time.monotonic() - (self.t_first or t0)
+        self.client.close()
+        pg.quit()
+        return self.frames / elapsed if elapsed > 0 else 0.0
+
+
+def headless_default():
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+
+
+def parse_point(s):
+    try:
+        v = [float(x) for x in s.split(",")]
+    except ValueError:
+        v = []
+    if len(v) not in (2, 3) or not all(np.isfinite(v)):
+        raise argparse.ArgumentTypeError(f"a point U,V (the plane's two axes, m), not {s!r}")
+    return v
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="armctl-pygame-viewer", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--arm", required=True)
+    ap.add_argument("--prefix")
+    ap.add_argument("--plane", choices=("xy", "xz", "yz"))
+    ap.add_argument("--snapshot")
+    ap.add_argument("--record")
+    ap.add_argument("--click", type=parse_point, help="inject one click at U,V once a STATE is drawn")
+    ap.add_argument("--fps", type=float, default=30.0)
+    ap.add_argument("--duration", type=float, default=0.0, help="wall seconds (0: until closed)")
+    a = ap.parse_args(argv)
+    headless_default()
+    from .main import load_arm
+    arm = load_arm(a.arm)
+    if a.record:
+        os.makedirs(a.record, exist_ok=True)
+    v = Viewer(arm, (a.prefix or arm.name).upper(), a.plane, a.snapshot, a.record, None, a.fps)
+    if a.click is not None:
+        p = np.zeros(3)
+        p[v.view.a], p[v.view.b] = a.click[0], a.click[1]
+        v.click = p
+
+    def on_signal(signum, frame):
+        v.stop = True
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    fps = v.run(a.duration)
+    print(f"armctl-pygame viewer: {v.frames} frames, {fps:.1f} fps", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
