@@ -121,3 +121,15 @@ def test_click_in_viewer_reaches_and_snapshot_shows_it(tmp_path):
     assert tuple(img.get_at(mid))[:3] == LINK
     # and the background far from the arm
     assert tuple(img.get_at((5, 630)))[:3] == (255, 255, 255)
+
+
+def test_realtime_rate_while_viewer_draws():
+    """Realtime, 10 s, the viewer drawing in its own process: >= 99 % of the
+    1 kHz STATEs published (from STATE seq), the viewer at >= 20 fps."""
+    p, out = netns(REPO / "tests" / "pygame" / "realtime.py", "threejoint", 10, timeout=90)
+    print("realtime:", out)   # the measured rate and frame rate, for the log (pytest -s)
+    assert "error" not in out, out
+    assert out["published_fraction"] >= 0.99, out
+    assert out["received_fraction"] >= 0.95, out
+    assert out["viewer_fps"] is not None and out["viewer_fps"] >= 20, out
+    assert out["rc"] == 0, out
