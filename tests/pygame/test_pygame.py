@@ -34,8 +34,10 @@ def test_reach_lockstep_through_armctld():
     assert p.returncode == 0
 
 
-@pytest.mark.parametrize("arm,integ,tol", [("demo_vertical2", "euler", 1e-8), ("threejoint", "euler", 1e-8),
-                                           ("threejoint", "rk4", 1e-4)])
+# demo_vertical2 for euler: gravity, joint damping and torque clamping all in
+# play; threejoint for RK4 (no gravity in its plane: an upright demo_vertical2
+# is unstable, and RK4 and MuJoCo's Euler part by their truncation error)
+@pytest.mark.parametrize("arm,integ,tol", [("demo_vertical2", "euler", 1e-8), ("threejoint", "rk4", 1e-4)])
 def test_plant_follows_armsim(arm, integ, tol):
     """Same seeded torque sequence (with a step past the torque limit) for 2 s:
     euler x1 is MuJoCo's integrator to rounding, RK4 within its truncation error."""
