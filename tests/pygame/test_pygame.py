@@ -135,3 +135,17 @@ def test_realtime_rate_while_viewer_draws():
     assert out["received_fraction"] >= 0.95, out
     assert out["viewer_fps"] is not None and out["viewer_fps"] >= 20, out
     assert out["rc"] == 0, out
+
+
+def test_example_force_osc_xyg_headless(tmp_path):
+    """drivers/pygame/examples/force_osc_xyg.py (daemon config + client script):
+    reaches [x y] within 1 mm and gamma within 0.01 rad, and leaves its PNG
+    (the other examples run the same way; the time budget keeps one here)."""
+    import pygame
+    p, out = netns(REPO / "drivers" / "pygame" / "examples" / "force_osc_xyg.py", "--out", tmp_path)
+    assert out["ok"] and out["rc"] == [0, 0], out
+    assert out["final_error_m"] < 1e-3 and out["gamma_error_rad"] < 1e-2, out
+    img = pygame.image.load(out["png"])
+    from armctl_pygame.viewer import EE, View
+    v = View(arms.load("threejoint"), "xy")
+    assert tuple(img.get_at(v.px(out["ee"])))[:3] == EE

@@ -78,7 +78,11 @@ class Viewer:
         self.snapshot, self.record = snapshot, record
         self.click = click          # world point to click at once the first STATE is drawn
         self.fps = fps
-        self.client = client.Client(prefix)
+        import lcm
+        lc = lcm.LCM()
+        # the newest task TARGET on the wire, whoever sent it (a script, the CLI, us)
+        lc.subscribe(msgs.channel(prefix, "target"), self._on_target)
+        self.client = client.Client(prefix, lc=lc)   # its thread handles lc
         self.target = None          # world point of the newest TARGET we sent
         self.gamma = 0.0
         self.obstacle = None
@@ -92,6 +96,14 @@ class Viewer:
         self.screen = pygame.display.set_mode(SIZE)
         pygame.display.set_caption(f"armctl-pygame {arm.name} ({prefix})")
         self.font = pygame.font.Font(None, 22)
+
+    def _on_target(self, channel, data):
+        try:
+            t = self.msgs.decode(self.msgs.target_t, data)
+        except self.msgs.DecodeError:
+            return
+        if t.kind == t.KIND_TASK and all(np.isfinite(t.position)):
+            self.target = np.array(t.position, dtype=float)
 
     # ---- requests go through armctl.client in a thread: its acks never stall drawing
     def _request(self, what, fn):
