@@ -215,6 +215,11 @@ class Viewer:
             nxt += period
             time.sleep(max(0.0, nxt - time.monotonic()))
         if self.snapshot:
+            # stopped before the first STATE came (a short run, a slow start):
+            # give it a moment, a lockstep plant re-publishes its state
+            t_end = time.monotonic() + 1.0
+            while self.client.latest("STATE")[0] is None and time.monotonic() < t_end:
+                time.sleep(0.02)
             self.draw()
             self.save(self.snapshot)
         elapsed = time.monotonic() - (self.t_first or t0)
@@ -240,7 +245,12 @@ def parse_point(s):
     return v
 
 
+STOP = []   # a SIGTERM before the Viewer exists (a slow start) still stops it cleanly
+
+
 def main(argv=None):
+    signal.signal(signal.SIGTERM, lambda signum, frame: STOP.append(signum))
+    signal.signal(signal.SIGINT, lambda signum, frame: STOP.append(signum))
     ap = argparse.ArgumentParser(prog="armctl-pygame-viewer", description=__doc__.split("\n\n")[0])
     ap.add_argument("--arm", required=True)
     ap.add_argument("--prefix")
@@ -266,6 +276,7 @@ def main(argv=None):
         v.stop = True
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, on_signal)
+    v.stop = bool(STOP)
     fps = v.run(a.duration)
     print(f"armctl-pygame viewer: {v.frames} frames, {fps:.1f} fps", file=sys.stderr)
     return 0
