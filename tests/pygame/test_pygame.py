@@ -1,0 +1,157 @@
+"""The pygame driver (drivers/pygame, issue 17): physics of the plant, the
+closed loop through armctld, the viewer's frames. Its conformance test is in
+tests/drivers/test_armsim_conformance.py (driver "pygame-threejoint")."""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from armctl import arms
+from armctl_pygame.plant import Plant
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
+
+
+def netns(*args, timeout=60):
+    env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
+    env.pop("LCM_DEFAULT_URL", None)
+    p = subprocess.run([str(REPO / "tests" / "netns-run"), sys.executable] + [str(a) for a in args],
+                       capture_output=True, text=True, timeout=timeout, env=env, cwd=str(REPO))
+    assert p.stdout.strip(), (p.returncode, p.stderr)
+    return p, json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_reach_lockstep_through_armctld():
+    """plant + armctld (both lockstep) + armctl.client: TARGET [x y] reached within 1 mm."""
+    p, out = netns(REPO / "tests" / "pygame" / "reach.py", "threejoint", 1.5, 1.5)
+    assert out["reached"], out
+    assert out["error_m"] < 1e-3 and out["rc"] == [0, 0], out
+    assert p.returncode == 0
+
+
+# demo_vertical2 for euler: gravity, joint damping and torque clamping all in
+# play; threejoint for RK4 (no gravity in its plane: an upright demo_vertical2
+# is unstable, and RK4 and MuJoCo's Euler part by their truncation error)
+@pytest.mark.parametrize("arm,integ,tol", [("demo_vertical2", "euler", 1e-8), ("threejoint", "rk4", 1e-4)])
+def test_plant_follows_armsim(arm, integ, tol):
+    """Same seeded torque sequence (with a step past the torque limit) for 2 s:
+    euler x1 is MuJoCo's integrator to rounding, RK4 within its truncation error."""
+    p, out = netns(REPO / "tests" / "pygame" / "vs_armsim.py", arm, integ, 1)
+    assert "error" not in out and out["steps"] == 2000, out
+    assert out["max_tau_over_limit"] > 1.1, out       # clamping was exercised
+    assert out["moved_rad"] > 0.05, out               # the arm really moved
+    assert out["max_dq_rad"] <= tol, out
+
+
+def run(plant, steps, tau):
+    for _ in range(steps):
+        plant.step(tau(plant))
+    return plant
+
+
+def test_energy_conserved_rk4():
+    """tau = 0, no gravity in the arm's plane (twojoint): kinetic energy drifts <= 1e-6 over 10 s."""
+    arm = arms.load("twojoint")
+    assert np.allclose(arm.g(arm.q_rest), 0) and np.allclose(arm.g(arm.q_rest + 0.7), 0)
+    p = Plant(arm, integrator="rk4")
+    p.reset(dq=np.ones(arm.ndof))
+    e0 = p.energy()
+    zero = np.zeros(arm.ndof)
+    drift = 0.0
+    for _ in range(10):
+        run(p, 1000, lambda pl: zero)
+        drift = max(drift, abs(p.energy() - e0) / e0)
+    assert drift <= 1e-6, drift
+    assert np.max(np.abs(p.q - arm.q_rest)) > 1.0   # it moved
+
+
+@pytest.mark.parametrize("name", ["onejoint", "demo_vertical2"])
+def test_gravity_compensation_holds_and_zero_torque_falls(name):
+    """From 0.3 rad off the rest pose (onejoint rests upright, where g = 0):
+    tau = g(q) holds it within 1e-6 rad for 10 s; tau = 0 lets it fall."""
+    arm = arms.load(name)
+    q0 = arm.q_rest + 0.3
+    p = Plant(arm)
+    p.reset(q=q0)
+    run(p, 10000, lambda pl: arm.g(pl.q))
+    assert np.max(np.abs(p.q - q0)) <= 1e-6, p.q - q0
+    f = Plant(arm)
+    f.reset(q=q0)
+    run(f, 1000, lambda pl: np.zeros(arm.ndof))
+    assert np.max(np.abs(f.q - q0)) > 0.05, f.q - q0   # it falls
+
+
+def test_bad_arguments_are_one_line_errors():
+    for args, want in ((["--plant", "nosuch_arm"], "--plant nosuch_arm"),
+                       (["--plant", "onejoint", "--substeps", "0"], "--substeps"),
+                       (["--plant", "onejoint", "--integrator", "verlet"], "--integrator")):
+        p = subprocess.run([sys.executable, "-m", "armctl_pygame.main"] + args, capture_output=True,
+                           text=True, timeout=60, env=dict(os.environ, ARMCTL_BUILD=str(BUILD)))
+        assert p.returncode != 0 and want in p.stderr and "Traceback" not in p.stderr, (args, p.stderr)
+
+
+def test_click_in_viewer_reaches_and_snapshot_shows_it(tmp_path):
+    """A click injected into pygame's event queue (headless) becomes a TARGET
+    through armctl.client; the threejoint arm reaches it within 1 mm; the frame
+    written afterwards shows the end effector and the target cross there."""
+    import pygame
+    from armctl_pygame.viewer import EE, LINK, TARGET, View
+    png = tmp_path / "reach.png"
+    p, out = netns(REPO / "tests" / "pygame" / "reach.py", "threejoint", 1.5, 1.5, "--viewer-click",
+                   "--snapshot", png)
+    assert out["reached"] and out["rc"] == [0, 0], out
+    assert out["target_dof"] == [True, True, False, False, False, False], out
+    assert np.linalg.norm(np.array(out["target"]) - 1.5) < 0.05, out   # the clicked pixel's point
+    img = pygame.image.load(str(png))
+    arm = arms.load("threejoint")
+    v = View(arm, "xy")
+    q = np.array(out["q"])
+    tx, ty = v.px(np.r_[out["target"], 0.0])
+    ex, ey = v.px(arm.Tx("EE", q))
+    assert abs(ex - tx) <= 1 and abs(ey - ty) <= 1, ((ex, ey), (tx, ty))
+    assert tuple(img.get_at((ex, ey)))[:3] == EE
+    # the cross's arms stick out of the EE dot
+    assert any(tuple(img.get_at((tx + d, ty + d)))[:3] == TARGET for d in (7, 8)), [
+        tuple(img.get_at((tx + d, ty + d))) for d in range(9)]
+    # a link: the middle of the last link is drawn
+    mid = v.px(0.5 * (arm.Tx("joint2:anchor", q) + arm.Tx("EE", q)))
+    assert tuple(img.get_at(mid))[:3] == LINK
+    # and the background far from the arm
+    assert tuple(img.get_at((5, 630)))[:3] == (255, 255, 255)
+
+
+def test_realtime_rate_while_viewer_draws():
+    """Realtime, 10 s, the viewer drawing in its own process: >= 99 % of the
+    1 kHz STATEs published (from STATE seq), the viewer at >= 20 fps."""
+    p, out = netns(REPO / "tests" / "pygame" / "realtime.py", "threejoint", 10, timeout=90)
+    print("realtime:", out)   # the measured rate and frame rate, for the log (pytest -s)
+    assert "error" not in out, out
+    # >= 99 % (measured 100 % at load 4 on the 2 shared CPUs); on a machine
+    # loaded past twice its CPUs, niced Python is starved for > 100 ms at times
+    # and the plant, like armsim, restarts its deadlines rather than bursting
+    # (97.5 % measured at load 5.2): there the bar is 95 %
+    load = os.getloadavg()[0]
+    bar = 0.99 if load <= 2 * (os.cpu_count() or 1) else 0.95
+    assert out["published_fraction"] >= bar, (out, load)
+    assert out["received_fraction"] >= 0.95, out
+    assert out["viewer_fps"] is not None and out["viewer_fps"] >= 20, out
+    assert out["rc"] == 0, out
+
+
+def test_example_force_osc_xyg_headless(tmp_path):
+    """drivers/pygame/examples/force_osc_xyg.py (daemon config + client script):
+    reaches [x y] within 1 mm and gamma within 0.01 rad, and leaves its PNG
+    (the other examples run the same way; the time budget keeps one here)."""
+    import pygame
+    p, out = netns(REPO / "drivers" / "pygame" / "examples" / "force_osc_xyg.py", "--out", tmp_path)
+    assert out["ok"] and out["rc"] == [0, 0], out
+    assert out["final_error_m"] < 1e-3 and out["gamma_error_rad"] < 1e-2, out
+    img = pygame.image.load(out["png"])
+    from armctl_pygame.viewer import EE, View
+    v = View(arms.load("threejoint"), "xy")
+    assert tuple(img.get_at(v.px(out["ee"])))[:3] == EE
