@@ -49,6 +49,7 @@ from armctl import arms, msgs  # noqa: E402
 S = msgs.status_t
 D = msgs.driver_status_t
 C = msgs.command_t
+MALFORMED_SEQ = 10 ** 9   # the seqs of the scenario's own malformed COMMANDs start here
 MODE_NAMES = {S.MODE_IDLE: "IDLE", S.MODE_RUNNING: "RUNNING", S.MODE_HOLD: "HOLD", S.MODE_STOPPED: "STOPPED"}
 
 
@@ -82,6 +83,14 @@ class Recorder(H.Bus):
         super().__init__(prefix, keep_commands=True)
         self.state_log = []
         self.lc.subscribe(f"{prefix}_STATE", self._state_hist)
+
+    def _command(self, ch, data):
+        try:
+            c = msgs.decode(msgs.command_t, data)
+        except msgs.DecodeError:   # the scenario's own malformed COMMANDs
+            return
+        if c.seq < MALFORMED_SEQ:  # armctld's, not the scenario's malformed ones
+            self.commands.append((time.monotonic(), c))
 
     def _state_hist(self, ch, data):
         try:
@@ -133,6 +142,8 @@ class Run:
         return time.monotonic() - self.t0
 
     def close(self):
+        if self.rig is not None and self.rig.jaco2d is not None:
+            self.rig.stop_jaco2d()    # SIGTERM: position mode, and its --stats written
         self.procs.close()
         if self.rig is not None:
             self.rig.close()
@@ -174,7 +185,7 @@ class Run:
         good.n = self.arm.ndof
         good.mode = C.MODE_TORQUE
         good.tau = [0.0] * 16
-        good.seq = 10 ** 9
+        good.seq = MALFORMED_SEQ
         raw = good.encode()
         for k in range(n):
             kind = k % 4
@@ -193,6 +204,8 @@ class Run:
                 c.seq = good.seq + k
                 data = c.encode()
             bus.raw("COMMAND", data)
+            if k % 20 == 19:   # 20 at a time, 4 kHz on average: a burst a driver's UDP buffer can hold
+                bus.pump(0.005)
 
     def replay(self, bus):
         s = bus.state
@@ -325,11 +338,17 @@ def arm_log(run):
     return run._log
 
 
-def exp_arm_fallback(run, ms="200", slack_ms="25"):
-    """the simulated arm's log: every joint left torque mode (the last time) by
-    its own timeout no later than MS (+ SLACK_MS scheduling) after its last torque packet."""
+def exp_arm_fallback(run, ms="200", slack_ms="25", which="last"):
+    """the simulated arm's log: every joint left torque mode by its own timeout
+    no later than MS (+ SLACK_MS: the arm process's 1 ms steps on a shared
+    machine) after its last torque packet; which=last: the last time it left
+    torque mode (jaco2_scenarios.final_fallbacks), which=first: its first timeout
+    (a plant whose driver is restarted afterwards)."""
     _, events = arm_log(run)
-    tout = J.final_fallbacks(events)
+    if which == "last":
+        tout = J.final_fallbacks(events)
+    else:
+        tout = [next((e for e in events if e[1] == j and e[2] == "torque_timeout"), None) for j in range(6)]
     if not all(tout):
         return False, f"joints without a final timeout: {[j for j, e in enumerate(tout) if not e]}", f"<= {ms} ms"
     lags = [(e[0] - e[5]) / 1000 for e in tout]
@@ -444,7 +463,7 @@ def plot(run, path):
     ax[0].set_ylabel("q (rad)")
     cm = [(run.ts(t), c) for t, c in run.bus.commands]
     if cm:
-        ax[1].plot([t for t, _ in cm], [list(c.tau[:c.n]) if c.n else [0.0] * run.arm.ndof for _, c in cm], lw=0.6)
+        ax[1].plot([t for t, _ in cm], [list(c.tau[:run.arm.ndof]) for _, c in cm], lw=0.6)
     ax[1].set_ylabel("COMMAND tau (N m)")
     stt = [(run.ts(t), s.mode) for t, s in run.bus.statuses]
     if stt:
