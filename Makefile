@@ -81,7 +81,7 @@ export ARMCTL_BUILD := $(abspath $(BUILD))
 # time (tests/run-all), whatever JOBS is.
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 
-all test demo demo-pd bench embedded install sanitize fuzz:
+all test demo demo-pd bench embedded install sanitize fuzz hil:
 	@tools/deps/install.sh
 	@$(MAKE) --no-print-directory $(if $(filter bench,$@),-j1,-j$(JOBS)) _$@
 

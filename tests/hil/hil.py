@@ -219,6 +219,8 @@ class Run:
     # ---- the run
     def run(self):
         bus = None
+        self.t0 = time.monotonic()   # until the script starts
+        self.t_end = 0.0
         try:
             self.start_plant()
             self.start_daemon()
@@ -370,21 +372,20 @@ def exp_driver_fallback(run, after="", ms="200", mode="POSITION"):
     return False, f"never {mode} after {after}", f"<= {ms} ms"
 
 
-def exp_driver_watchdog(run, after="", ms="100"):
-    """jaco2d's own watchdog: after AFTER, a watchdog trip whose wall time
-    (driver's last_trip_wall_us vs its last COMMAND) is within MS."""
+def exp_driver_watchdog(run, after="", ms="100", slack_ms="20"):
+    """jaco2d's own watchdog after action AFTER: it trips (DRIVER.watchdog_trips
+    counts it) no later than MS (+ SLACK_MS) after the last COMMAND armctld sent
+    (both on CLOCK_MONOTONIC: DRIVER.last_trip_wall_us and our receipt time)."""
     t_a = action_time(run, after) if after else 0.0
     cmds = [t for t, c in run.bus.commands if run.ts(t) <= t_a + 0.001]
     t_last = cmds[-1]
     for tm, d in run.bus.drivers:
         if tm > t_last and d.mode != D.MODE_TORQUE:
-            # DRIVER is published at a lower rate; its command_age_us at the fallback is the driver's figure
-            age = d.command_age_us / 1000
-            trip = d.watchdog_trips > 0
-            return trip and (tm - t_last) * 1000 <= float(ms) + 120, \
-                f"left torque mode, trips={d.watchdog_trips}, seen {1000 * (tm - t_last):.1f} ms after the last " \
-                f"COMMAND, watchdog {d.watchdog_us / 1000:g} ms", f"watchdog <= {ms} ms"
-    return False, "never left torque mode", f"watchdog <= {ms} ms"
+            lag = d.last_trip_wall_us / 1000 - t_last * 1000
+            ok = d.watchdog_trips > 0 and lag <= float(ms) + float(slack_ms)
+            return ok, f"tripped {lag:.1f} ms after the last COMMAND (trips {d.watchdog_trips}, watchdog " \
+                f"{d.watchdog_us / 1000:g} ms, mode {d.mode})", f"<= {ms} ms (+{slack_ms})"
+    return False, "never left torque mode", f"watchdog trip <= {ms} ms"
 
 
 def exp_watchdog_setting(run, ms="100"):
