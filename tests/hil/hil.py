@@ -12,7 +12,8 @@ A scenario file (see tests/hil/README.md for every key):
   [armctld]   written out verbatim as armctld's --config (its own group)
   [script]    actions, ;-list of "T ACTION ARGS" (T in s after the start):
                 target DX,DY,DZ     task target relative to the start pose (m)
-                path DX,DY,DZ       a linear PATH to that point
+                path DX,DY,DZ [V]   a PATH to that point (linear, gaussian profile, V m/s,
+                                    default 0.3), made by armctl.client's path_request
                 kill jaco2d|armctld|armsim     SIGKILL
                 start jaco2d|armctld           start it again
                 malformed N         N malformed COMMANDs (size, fingerprint, NaN, joint count)
@@ -157,10 +158,16 @@ class Run:
             goal = np.asarray(self.x0) + np.array([float(v) for v in w[1].split(",")])
             if what == "target":
                 m = bus.send("TARGET", H.task_target(goal))
-            else:
-                from armctl import client as CL
-                m = bus.send("PATH", CL.path_request(goal) if hasattr(CL, "path_request") else H.task_target(goal))
-            self.targets.append((self.t(), goal, m.seq))
+            else:   # the client's own path request (tools/armctl/client.py), planned once by the C planner
+                from armctl.client import Client
+                cl = Client(self.prefix)
+                try:
+                    m, _ = cl.path_request(goal, max_velocity=float(w[2]) if len(w) > 2 else 0.3)
+                finally:
+                    cl.close()
+                m.seq = 0
+                m = bus.send("PATH", m)
+            self.targets.append((self.t(), goal, m.seq, bus.state.utime))
         elif what == "kill":
             p = {"armctld": self.daemon, "armsim": self.sim,
                  "jaco2d": self.rig.jaco2d if self.rig else None}[w[1]]
@@ -275,21 +282,23 @@ def action_time(run, text):
 
 
 def exp_reach(run, target="1", mm="5", by="3"):
-    """target K (1-based) reached within MM of its goal (FK of the plant's STATE)
-    no later than BY s after it was sent; stays reached to the next action."""
+    """target (or path) K (1-based) reached within MM of its goal (FK of the
+    plant's STATE) no later than BY s after it was sent, on the plant's clock
+    (STATE.utime: wall time for jaco2d, simulated time for armsim in
+    lockstep); still within MM at the next target or the end."""
     k = int(target) - 1
-    t_sent, goal, _ = run.targets[k]
+    t_sent, goal, _, u_sent = run.targets[k]
     t_stop = run.targets[k + 1][0] if k + 1 < len(run.targets) else run.t_end
     first = None
     err = None
-    for tm, _, _, q in run.bus.state_log:
+    for tm, _, utime, q in run.bus.state_log:
         t = run.ts(tm)
         if t < t_sent or t > t_stop:
             continue
         x, _ = H.ee_pose(run.arm, q)
         err = float(np.linalg.norm(x - goal)) * 1e3
         if first is None and err < float(mm):
-            first = t - t_sent
+            first = (utime - u_sent) / 1e6   # on the plant's clock (armsim lockstep: simulated time)
     ok = first is not None and first <= float(by) and err is not None and err < float(mm)
     return ok, f"reached in {first if first is None else round(first, 3)} s, last error {None if err is None else round(err, 3)} mm", \
         f"<= {mm} mm by {by} s"
@@ -442,7 +451,23 @@ def exp_no_state_after(run, after="", ms="300"):
     return not late, f"{len(late)} STATEs after", "none"
 
 
-EXPECTATIONS = {"reach": exp_reach, "daemon_hold": exp_daemon_hold, "daemon_mode": exp_daemon_mode,
+def exp_state_plausible(run, rad_s="10"):
+    """no joint of consecutive STATEs moves faster than RAD_S (angles wrapped):
+    a STATE the plant could not have produced (a corrupted reading let through)."""
+    worst, at = 0.0, None
+    sl = run.bus.state_log
+    for (t1, _, u1, q1), (t2, _, u2, q2) in zip(sl, sl[1:]):
+        dt = (u2 - u1) / 1e6
+        if dt <= 0:
+            continue
+        v = max(abs(math.remainder(a - b, 2 * math.pi)) for a, b in zip(q1, q2)) / dt
+        if v > worst:
+            worst, at = v, run.ts(t2)
+    return worst <= float(rad_s), f"fastest joint {worst:.1f} rad/s" + (f" at t={at:.3f} s" if at is not None
+                                                                          else ""), f"<= {rad_s} rad/s"
+
+
+EXPECTATIONS = {"state_plausible": exp_state_plausible, "reach": exp_reach, "daemon_hold": exp_daemon_hold, "daemon_mode": exp_daemon_mode,
                 "never_hold": exp_never_hold, "recovers": exp_recovers, "arm_fallback": exp_arm_fallback,
                 "driver_fallback": exp_driver_fallback, "driver_watchdog": exp_driver_watchdog,
                 "watchdog_setting": exp_watchdog_setting, "torque_limit": exp_torque_limit,
