@@ -5,7 +5,7 @@ inject faults, check the expectations, and write a report per scenario:
 
     tests/netns-run .venv/bin/python tests/hil/hil.py [--out DIR] [--set G.KEY=VALUE ...] SCENARIO...
 
-A scenario file (see tests/hil/README.md for every key):
+A scenario file (README.md, "Hardware in the loop", has an example):
   [scenario]  name, about, duration (s), plant = jaco2 | armsim, arm
   [plant]     sim-faults (;-list of kinova_simd --fault specs), jaco2d-args,
               armsim-args (;-lists of extra arguments)
@@ -118,7 +118,8 @@ class Run:
         self.sim = None
         self.daemon = None
         self.events = []        # (t, text): every action and injected fault
-        self.targets = []       # (t, goal xyz, seq)
+        self.targets = []       # (t, goal xyz, seq, newest STATE utime)
+        self.target_kinds = []  # "target" | "path"
         self.results = []       # [name, ok, measured, wanted]
         self.t0 = None
         self.conf = self.out / "armctld.conf"
@@ -168,6 +169,7 @@ class Run:
                 m.seq = 0
                 m = bus.send("PATH", m)
             self.targets.append((self.t(), goal, m.seq, bus.state.utime))
+            self.target_kinds.append(what)
         elif what == "kill":
             p = {"armctld": self.daemon, "armsim": self.sim,
                  "jaco2d": self.rig.jaco2d if self.rig else None}[w[1]]
@@ -287,7 +289,13 @@ def exp_reach(run, target="1", mm="5", by="3"):
     (STATE.utime: wall time for jaco2d, simulated time for armsim in
     lockstep); still within MM at the next target or the end."""
     k = int(target) - 1
-    t_sent, goal, _, u_sent = run.targets[k]
+    t_sent, goal, seq, u_sent = run.targets[k]
+    # the plant time the daemon took it at (its STATUS acknowledging it): our own
+    # newest STATE lags behind a lockstep armsim running many times real time
+    field = "path_seq" if run.target_kinds[k] == "path" else "target_seq"
+    ack = next((st for tm, st in run.bus.statuses if tm >= run.t0 + t_sent and getattr(st, field) == seq), None)
+    if ack is not None:
+        u_sent = ack.state_utime
     t_stop = run.targets[k + 1][0] if k + 1 < len(run.targets) else run.t_end
     first = None
     err = None
