@@ -50,6 +50,7 @@ from armctl import arms, msgs  # noqa: E402
 S = msgs.status_t
 D = msgs.driver_status_t
 C = msgs.command_t
+STALL_US = 20000          # jaco2d woken this late: the machine stalled it (tests/jaco2/test_jaco2_sim.py)
 MALFORMED_SEQ = 10 ** 9   # the seqs of the scenario's own malformed COMMANDs start here
 MODE_NAMES = {S.MODE_IDLE: "IDLE", S.MODE_RUNNING: "RUNNING", S.MODE_HOLD: "HOLD", S.MODE_STOPPED: "STOPPED"}
 
@@ -588,15 +589,25 @@ def main():
     ok_all = True
     for path in a.scenarios:
         cp = read_scenario(path, a.set)
-        run = Run(cp, a.out)
-        t0 = time.monotonic()
-        try:
-            run.run()
-        except Exception as e:
-            run.results.append(["runner", False, f"{type(e).__name__}: {e}", "no error"])
-            if run.t0 is None:
-                run.t0 = t0
-        timing = {"wall_s": round(time.monotonic() - t0, 2), "script_s": round(getattr(run, "t_end", 0), 2)}
+        retried = None
+        for attempt in range(2):
+            run = Run(cp, a.out)
+            t0 = time.monotonic()
+            try:
+                run.run()
+            except Exception as e:
+                run.results.append(["runner", False, f"{type(e).__name__}: {e}", "no error"])
+            late = run.rig.read_stats().get("max_late_us", 0) if run.rig is not None else 0
+            failed = [r[0] for r in run.results if not r[1]]
+            # As tests/jaco2 does: a failure in a run where the machine left jaco2d
+            # unscheduled for 20 ms or more (its own max_late_us) is the machine's
+            # timing; such a run is repeated once, and the report says so.
+            if not failed or late < STALL_US or attempt == 1:
+                break
+            retried = f"attempt 1 failed {failed} with jaco2d woken {late / 1000:.1f} ms late: run again"
+            print(f"hil {run.name}: {retried}")
+        timing = {"wall_s": round(time.monotonic() - t0, 2), "script_s": round(getattr(run, "t_end", 0), 2),
+                  "jaco2d_max_late_ms": round(late / 1000, 1), "retried": retried}
         rep = write_report(run, timing)
         ok_all &= rep["pass"]
         print(f"hil {run.name}: {'PASS' if rep['pass'] else 'FAIL'} ({timing['wall_s']} s)")
