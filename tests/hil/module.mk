@@ -8,3 +8,15 @@ HIL_SCENARIOS := $(sort $(wildcard tests/hil/scenarios/*.hil))
 .PHONY: hil _hil
 _hil: _all
 	nice tests/netns-run .venv/bin/python tests/hil/hil.py --out out/hil $(HIL_SCENARIOS)
+
+# keyfile_dump: a scenario file as GLib itself reads it (JSON), so test_hil.py
+# can check that hil.py's configparser reading is GLib's
+HIL_KEYFILE_DUMP := $(BIN)/keyfile_dump
+GLIB_CFLAGS = $(shell pkg-config --cflags glib-2.0)
+GLIB_LIBS   = $(shell pkg-config --libs glib-2.0)
+$(HIL_KEYFILE_DUMP): tests/hil/keyfile_dump.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(GLIB_CFLAGS) $(LDFLAGS) -o $@ $< $(GLIB_LIBS)
+
+ALL_TARGETS += $(HIL_KEYFILE_DUMP)
+PYTEST_DEPS += $(HIL_KEYFILE_DUMP)

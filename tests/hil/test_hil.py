@@ -71,3 +71,21 @@ def test_expectation_beyond_physics_fails(tmp_path):
     assert lo >= 199.9, fb   # the arm's firmware: 200 ms, not the 150 asked
     assert "FAIL arm_fallback: lags" in p.stdout
     assert ex["hold"]["pass"], ex
+
+
+def test_scenario_files_read_as_glib_reads_them():
+    """hil.py reads the key-files with configparser; GLib (keyfile_dump, built
+    from tests/hil/keyfile_dump.c) must read every scenario file the same."""
+    sys.path.insert(0, str(REPO / "tests" / "hil"))
+    import hil
+    files = sorted(SC.glob("*.hil")) + sorted(SC.glob("open/*.hil"))
+    assert len(files) >= 17
+    for f in files:
+        p = subprocess.run([str(BUILD / "bin" / "keyfile_dump"), str(f)], capture_output=True, text=True,
+                           timeout=10)
+        assert p.returncode == 0, p.stderr
+        glib = json.loads(p.stdout)
+        cp = hil.read_scenario(f)
+        mine = {g: dict(cp[g]) for g in cp.sections()}
+        assert mine == glib, f
+        assert {"scenario", "expect"} <= set(mine) and mine["expect"], f
