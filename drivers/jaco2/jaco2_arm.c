@@ -1,6 +1,7 @@
 /* jaco2_arm: connect, mode switches, the torque-mode init and the control
  * cycle (see jaco2_arm.h). */
 #include <stdio.h>
+#include <math.h>
 #include <string.h>
 #include "jaco2_arm.h"
 
@@ -33,10 +34,38 @@ static void handle_errors(j2_arm *a, const j2_replies *r)
     }
 }
 
+/* The reading of joint i is physically possible (J2_PLAUSIBLE_*): finite, not
+ * too fast, and its move since the last accepted reading (wrapped to +-180
+ * deg) what the two readings' speeds say. The first only needs finite and slow. */
+static int plausible(const j2_arm *a, int i, const j2_joint_reply *j, int64_t now)
+{
+    double d, dt, want;
+    if (!isfinite(j->pos_deg) || !isfinite(j->vel_deg_s) || !isfinite(j->torque_wire) ||
+        fabs(j->vel_deg_s) > J2_PLAUSIBLE_SPEED_DEG_S)
+        return 0;
+    if (!a->have_pos[i])
+        return 1;
+    dt = (double)(now - a->pos_us[i]) * 1e-6;
+    want = 0.5 * ((double)j->vel_deg_s + a->vel_deg_s[i]) * dt;
+    d = fmod((double)j->pos_deg - a->pos_deg[i] - want, 360.0);
+    if (d > 180.0)
+        d -= 360.0;
+    else if (d < -180.0)
+        d += 360.0;
+    return fabs(d) <= J2_PLAUSIBLE_SLACK_DEG + 0.5 * J2_PLAUSIBLE_ACC_DEG_S2 * dt * dt;
+}
+
 static void take_joints(j2_arm *a, const j2_replies *r)
 {
+    int64_t now = j2_now_us();
     for (int i = 0; i < J2_NJOINTS; i++)
         if (r->joint[i].feedback) {   /* switch replies and acks carry no measurement */
+            if (!plausible(a, i, &r->joint[i], now)) {
+                a->bus->st.invalid++;
+                continue;
+            }
+            a->have_pos[i] = 1;
+            a->pos_us[i] = now;
             a->pos_deg[i] = r->joint[i].pos_deg;
             a->vel_deg_s[i] = r->joint[i].vel_deg_s;
             a->torque_wire[i] = r->joint[i].torque_wire;

@@ -23,6 +23,8 @@ typedef struct j2_arm {
     float pos_deg[J2_NJOINTS], vel_deg_s[J2_NJOINTS], torque_wire[J2_NJOINTS];
     float finger_deg[J2_NFINGERS];
     int have_fingers;
+    int have_pos[J2_NJOINTS];   /* a plausible reading has been taken */
+    int64_t pos_us[J2_NJOINTS]; /* when (CLOCK_MONOTONIC) */
     int64_t sample_us;          /* CLOCK_MONOTONIC of the newest cycle's read */
     int miss_run[J2_NJOINTS];   /* consecutive cycles each joint did not answer */
     int stale_run;              /* the largest of them: the age, in cycles, of the oldest value */

@@ -18,6 +18,16 @@
 
 /* Bus addresses: the six joint actuators base -> wrist, then the three fingers. */
 #define J2_NJOINTS 6
+/* A joint reading is plausible when its speed is under J2_PLAUSIBLE_SPEED_DEG_S
+ * and its move since the last accepted reading matches the two readings'
+ * mean speed times the time between them within J2_PLAUSIBLE_SLACK_DEG plus
+ * half J2_PLAUSIBLE_ACC_DEG_S2 times that time squared (a corrupted float byte
+ * breaks that by degrees to thousands of degrees). Anything else is a
+ * corrupted reply: counted as invalid and never used, neither in STATE nor
+ * as the pose a position hold keeps. */
+#define J2_PLAUSIBLE_SPEED_DEG_S 1440.0
+#define J2_PLAUSIBLE_SLACK_DEG 0.5
+#define J2_PLAUSIBLE_ACC_DEG_S2 2.0e5
 #define J2_NFINGERS 3
 #define J2_ADDR_JOINT0 0x10         /* joint i is 0x10 + i, 0x10..0x15 */
 #define J2_ADDR_FINGER0 0x16        /* finger k is 0x16 + k, 0x16..0x18 */

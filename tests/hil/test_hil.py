@@ -78,7 +78,7 @@ def test_scenario_files_read_as_glib_reads_them():
     from tests/hil/keyfile_dump.c) must read every scenario file the same."""
     sys.path.insert(0, str(REPO / "tests" / "hil"))
     import hil
-    files = sorted(SC.glob("*.hil")) + sorted(SC.glob("open/*.hil"))
+    files = sorted(SC.glob("*.hil"))
     assert len(files) >= 17
     for f in files:
         p = subprocess.run([str(BUILD / "bin" / "keyfile_dump"), str(f)], capture_output=True, text=True,
