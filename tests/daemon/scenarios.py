@@ -411,8 +411,14 @@ def control():
         check("joint_target_reached", ok, bus.status().error_joint)
         check("task_target_invalid_for_joint", bus.status().rejected_invalid == rej0 + 1,
               bus.status().rejected_invalid - rej0)
-        wrapped = (np.array(bus.state.q[:6]) - qg + np.pi) % (2 * np.pi) - np.pi   # Joint wraps its error
-        check("joint_fk", np.max(np.abs(wrapped)) < 0.01, bus.state.q)
+        def joint_err():   # Joint wraps its error
+            return np.max(np.abs((np.array(bus.state.q[:6]) - qg + np.pi) % (2 * np.pi) - np.pi))
+        # the newest STATE this process has read can lag the one STATUS spoke of
+        # (a loaded machine; lockstep runs at several kHz): give it up to 5 s
+        t_end = time.monotonic() + 5
+        while joint_err() >= 0.01 and time.monotonic() < t_end:
+            bus.pump(0.05)
+        check("joint_fk", joint_err() < 0.01, bus.state.q)
         c = bus.send("CONTROL", H.control(msgs.control_t.OP_SWITCH_CONTROLLER, msgs.control_t.CONTROLLER_OSC))
         ok = bus.wait_status(lambda s: s.controller == msgs.control_t.CONTROLLER_OSC and s.control_seq == c.seq, 5)
         bus.pump(0.5)

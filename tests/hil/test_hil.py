@@ -43,7 +43,7 @@ def test_quick_subset(tmp_path):
         assert (tmp_path / n / "plot.png").stat().st_size > 10000
         assert r["loop_rate_hz"] > 0
     index = (tmp_path / "index.html").read_text()
-    assert all(f"{n}/plot.png" in index for n in HIL_QUICK) and "3/3 scenarios pass" in index
+    assert all(f"{n}/plot.png" in index for n in HIL_QUICK) and f"{len(HIL_QUICK)}/{len(HIL_QUICK)} scenarios pass" in index
 
 
 def test_watchdog_disabled_fails(tmp_path):
