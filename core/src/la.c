@@ -403,6 +403,21 @@ int armctl_la_lu(const double A[], int n, double LU[], int piv[], int *sign)
     return singular ? ARMCTL_ESINGULAR : ARMCTL_OK;
 }
 
+/* x <- U^-1 L^-1 x in place for a packed LU factor (unit lower L): the two
+ * triangular solves that armctl_la_lu_solve and armctl_la_inv share. */
+static void lu_subst(const double *LU, int n, double *x)
+{
+    for (int i = 0; i < n; i++)
+        x[i] -= dot_(LU + (size_t)i * n, x, i);
+    for (int i = n - 1; i >= 0; i--) {
+        const double *ui = LU + (size_t)i * n;
+        double t = x[i];
+        for (int j = i + 1; j < n; j++)
+            t -= ui[j] * x[j];
+        x[i] = t / ui[i];
+    }
+}
+
 int armctl_la_lu_solve(const double LU[], const int piv[], int n, const double B[], int k,
                        double X[])
 {
@@ -420,15 +435,7 @@ int armctl_la_lu_solve(const double LU[], const int piv[], int n, const double B
     for (int c = 0; c < k; c++) {
         for (int i = 0; i < n; i++)
             x[i] = B[(size_t)piv[i] * k + c];
-        for (int i = 0; i < n; i++)
-            x[i] -= dot_(LU + (size_t)i * n, x, i);
-        for (int i = n - 1; i >= 0; i--) {
-            const double *ui = LU + (size_t)i * n;
-            double t = x[i];
-            for (int j = i + 1; j < n; j++)
-                t -= ui[j] * x[j];
-            x[i] = t / ui[i];
-        }
+        lu_subst(LU, n, x);
         for (int i = 0; i < n; i++)
             X[(size_t)i * k + c] = x[i];
     }
@@ -464,15 +471,7 @@ int armctl_la_inv(const double A[], int n, double X[])
     for (int c = 0; c < n; c++) {
         for (int i = 0; i < n; i++)
             x[i] = (piv[i] == c) ? 1.0 : 0.0;
-        for (int i = 0; i < n; i++)
-            x[i] -= dot_(LU + (size_t)i * n, x, i);
-        for (int i = n - 1; i >= 0; i--) {
-            const double *ui = LU + (size_t)i * n;
-            double t = x[i];
-            for (int j = i + 1; j < n; j++)
-                t -= ui[j] * x[j];
-            x[i] = t / ui[i];
-        }
+        lu_subst(LU, n, x);
         for (int i = 0; i < n; i++)
             X[(size_t)i * n + c] = x[i];
     }
