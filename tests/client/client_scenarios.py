@@ -411,6 +411,11 @@ def log(outdir):
         lg = procs.start(["/usr/bin/lcm-logger", "-q", "--force", "-c", f"{P}_.*", str(path)])
         c = Client(P)
         wait_state(c)
+        # lcm-logger is recording once its file holds data (lockstep STATEs flow
+        # from the start); a fixed sleep lost the TARGET on a loaded CI machine
+        t_end = time.monotonic() + 10
+        while not (path.exists() and path.stat().st_size > 0) and time.monotonic() < t_end:
+            time.sleep(0.05)
         time.sleep(0.2)
         x0 = arm.Tx("EE", c.state().q)
         c.send_target(x0 + [0.1, 0.0, -0.1])
