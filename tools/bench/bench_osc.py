@@ -15,13 +15,11 @@ null-space controller, singular branch not taken), three ways, in one run.
 Prints `bench: NAME median_us=X p99_us=Y [vs=<arm>_osc_step_numpy ratio=R]`,
 R = numpy median / ours. Run by `make bench` (bench-osc).
 """
-import os
-import pathlib
-import subprocess
 import sys
-import time
 
 import numpy as np
+
+import benchpy
 
 KP, KVD, NSTATES = 100.0, 10.0, 64
 
@@ -70,18 +68,6 @@ def numpy_step(arm, q, dq, target, kp=KP, kvd=KVD):
     return u
 
 
-def timeit(fn, reps):
-    fn(0)
-    out = []
-    for r in range(reps):
-        t0 = time.perf_counter()
-        fn(r)
-        out.append((time.perf_counter() - t0) * 1e6)
-    out = np.sort(out)
-    k = max(0, int(np.ceil(0.99 * len(out))) - 1)
-    return float(np.median(out)), float(out[k])
-
-
 def states(arm, rng):
     """NSTATES (q, dq, target) of the regular branch (|det Lambda^-1| >= 1e-3)."""
     out = []
@@ -97,28 +83,13 @@ def states(arm, rng):
 
 
 def main(arms):
-    build = pathlib.Path(os.environ.get("ARMCTL_BUILD", pathlib.Path(__file__).resolve().parents[2] / "build"))
     import armctl.arms
     import armctl.controllers as ac
     for name in arms:
         arm = armctl.arms.load(name)
-        S = states(arm, np.random.default_rng(7))
         ctrl = ac.OSC(arm, kp=KP, ctrlr_dof=[True] * 6, null_controllers=[ac.Damping(arm, KVD)])
-        # the two compute the same torque (up to rounding)
-        worst = max(np.max(np.abs(numpy_step(arm, *s) - ctrl.generate(*s))) / max(1, np.linalg.norm(ctrl.generate(*s)))
-                    for s in S[:16])
-        reps = 2000
-        np_med, np_p99 = timeit(lambda r: numpy_step(arm, *S[r % NSTATES]), reps)
-        py_med, py_p99 = timeit(lambda r: ctrl.generate(*S[r % NSTATES]), reps)
-        c_line = subprocess.run([str(build / "bin" / ("bench_osc_" + name))], capture_output=True, text=True,
-                                check=True).stdout.strip()
-        c_med = float(c_line.split("median_us=")[1].split()[0])
-        base = "%s_osc_step_numpy" % name
-        print("bench: %s median_us=%.1f p99_us=%.1f" % (base, np_med, np_p99))
-        print("bench: %s_osc_step_python median_us=%.2f p99_us=%.2f vs=%s ratio=%.1f"
-              % (name, py_med, py_p99, base, np_med / py_med))
-        print("%s vs=%s ratio=%.0f" % (c_line, base, np_med / c_med))
-        print("bench-info: %s numpy vs armctl torque max relative difference %.1e" % (name, worst))
+        benchpy.report(name, "osc", lambda *s: numpy_step(arm, *s), lambda s: ctrl.generate(*s),
+                       states(arm, np.random.default_rng(7)))
 
 
 if __name__ == "__main__":

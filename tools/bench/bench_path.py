@@ -10,13 +10,11 @@
 Prints `bench: NAME median_us=X p99_us=Y [vs=path_numpy ratio=R]`, ratio =
 numpy time / ours (> 1: faster than the baseline). Run by `make bench`.
 """
-import os
-import pathlib
-import subprocess
 import sys
-import time
 
 import numpy as np
+
+import benchpy
 
 DT, ACC, NSIG, NPTS, VMAX = 1e-3, 1.0, 3.0, 1000, 1.0
 START = np.zeros(3)
@@ -64,19 +62,7 @@ def numpy_baseline(start, target, vmax, dt=DT, a=ACC, n_sigma=NSIG, n_sample_poi
     return np.hstack([pos, vel])
 
 
-def timeit(fn, reps):
-    fn()
-    out = []
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        out.append((time.perf_counter() - t0) * 1e6)
-    out = np.sort(out)
-    return float(np.median(out)), float(out[min(len(out) - 1, int(round(0.99 * (len(out) - 1))))])
-
-
 def main():
-    build = pathlib.Path(os.environ.get("ARMCTL_BUILD", pathlib.Path(__file__).resolve().parents[2] / "build"))
     from armctl.path_planners import PathPlanner
     from armctl.path_planners import position_profiles as pp, velocity_profiles as vp
 
@@ -84,16 +70,15 @@ def main():
     ours = planner.generate_path(START, TARGET, VMAX)
     base = numpy_baseline(START, TARGET, VMAX)
     reps = 50
-    np_med, np_p99 = timeit(lambda: numpy_baseline(START, TARGET, VMAX), reps)
-    py_med, py_p99 = timeit(lambda: planner.generate_path(START, TARGET, VMAX), reps)
+    np_med, np_p99 = benchpy.timeit(lambda r: numpy_baseline(START, TARGET, VMAX), reps)
+    py_med, py_p99 = benchpy.timeit(lambda r: planner.generate_path(START, TARGET, VMAX), reps)
 
-    c_lines = subprocess.run([str(build / "bin" / "bench_path")], capture_output=True, text=True,
-                             check=True).stdout.splitlines()
+    c_lines = benchpy.run_c("bench_path")
     print(f"bench: path_numpy median_us={np_med:.1f} p99_us={np_p99:.1f}")
     print(f"bench: path_python median_us={py_med:.1f} p99_us={py_p99:.1f} vs=path_numpy ratio={np_med / py_med:.2f}")
     for line in c_lines:
         if line.startswith("bench: path_c "):
-            med = float(line.split("median_us=")[1].split()[0])
+            med = benchpy.median_of(line)
             print(f"{line} vs=path_numpy ratio={np_med / med:.2f}")
         else:
             print(line)

@@ -14,14 +14,11 @@ in one run.
 Prints `bench: NAME median_us=X p99_us=Y [vs=<arm>_sliding_step_numpy ratio=R]`,
 R = numpy median / ours. Run by `make bench` (bench-sliding).
 """
-import os
-import pathlib
-import subprocess
 import sys
 
 import numpy as np
 
-from bench_osc import timeit  # the same timing rule as bench-osc
+import benchpy
 
 KD, LAMB, NSTATES = 160.0, 30.0, 64
 
@@ -51,31 +48,15 @@ def states(arm, rng):
 
 
 def main(arms):
-    build = pathlib.Path(os.environ.get("ARMCTL_BUILD", pathlib.Path(__file__).resolve().parents[2] / "build"))
     import armctl.arms
     import armctl.controllers as ac
     for name in arms:
         arm = armctl.arms.load(name)
-        S = states(arm, np.random.default_rng(7))
         ctrl = ac.Sliding(arm, kd=KD, lamb=LAMB)
-
-        def py(s):
-            return ctrl.generate(s[0], s[1], s[2], target_velocity=s[3], target_acc=s[4])
-        worst = max(np.max(np.abs(numpy_step(arm, *s) - py(s))) / max(1, np.linalg.norm(py(s))) for s in S[:16])
-        reps = 2000
-        np_med, np_p99 = timeit(lambda r: numpy_step(arm, *S[r % NSTATES]), reps)
-        py_med, py_p99 = timeit(lambda r: py(S[r % NSTATES]), reps)
-        c_line = subprocess.run([str(build / "bin" / ("bench_sliding_" + name))], capture_output=True, text=True,
-                                check=True).stdout.strip()
-        c_med = float(c_line.split("median_us=")[1].split()[0])
-        base = "%s_sliding_step_numpy" % name
-        print("bench: %s median_us=%.1f p99_us=%.1f" % (base, np_med, np_p99))
-        print("bench: %s_sliding_step_python median_us=%.2f p99_us=%.2f vs=%s ratio=%.1f"
-              % (name, py_med, py_p99, base, np_med / py_med))
-        print("%s vs=%s ratio=%.0f" % (c_line, base, np_med / c_med))
-        print("bench-info: %s numpy vs armctl torque max relative difference %.1e" % (name, worst))
+        benchpy.report(name, "sliding", lambda *s: numpy_step(arm, *s),
+                       lambda s: ctrl.generate(s[0], s[1], s[2], target_velocity=s[3], target_acc=s[4]),
+                       states(arm, np.random.default_rng(7)))
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     sys.exit(main(sys.argv[1:] or ["ur5", "jaco2"]))
