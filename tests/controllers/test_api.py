@@ -8,17 +8,11 @@ import pytest
 
 import armctl.arms
 import armctl.controllers as ac
+from ctrlcases import params
 from armctl.controllers import _cctrl
 
 
-@pytest.fixture(scope="module")
-def ur5():
-    return armctl.arms.load("ur5")
-
-
 def test_signatures_are_abr_controls():
-    def params(f):
-        return [(p.name, p.default) for p in inspect.signature(f).parameters.values()][1:]
     E = inspect.Parameter.empty
     assert params(ac.OSC.__init__) == [("arm", E), ("kp", 1), ("ko", None), ("kv", None), ("ki", 0),
                                        ("vmax", None), ("ctrlr_dof", None), ("null_controllers", None),

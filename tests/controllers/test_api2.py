@@ -9,17 +9,11 @@ import pytest
 
 import armctl.arms
 import armctl.controllers as ac
+from ctrlcases import params
 from armctl.controllers import _cctrl, _sliding
 
 
-@pytest.fixture(scope="module")
-def ur5():
-    return armctl.arms.load("ur5")
-
-
 def test_signatures_are_abr_controls():
-    def params(f):
-        return [(p.name, p.default) for p in inspect.signature(f).parameters.values()][1:]
     E = inspect.Parameter.empty
     assert params(ac.Sliding.__init__) == [("arm", E), ("kd", 160.0), ("lamb", 30.0), ("cartesian", True)]
     assert params(ac.Sliding.generate) == [("q", E), ("dq", E), ("target", E), ("target_velocity", 0),

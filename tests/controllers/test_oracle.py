@@ -31,25 +31,14 @@ import pytest
 import armctl.arms
 import armctl.controllers as ac
 import oracle
+from ctrlcases import ARMS, rand_q
 
-ARMS = ["threejoint", "ur5", "jaco2"]
 N_OSC, N_JOINT, N_FLOAT = 1000, 300, 400
 TOL = 1e-12
 
 
 def _tol(u):
     return TOL * max(1.0, np.linalg.norm(u))
-
-
-@pytest.fixture(scope="module", params=ARMS)
-def arm(request):
-    return armctl.arms.load(request.param)
-
-
-def rand_q(rng, arm):
-    lo = np.where(arm.joint_limited, arm.q_min, -np.pi)
-    hi = np.where(arm.joint_limited, arm.q_max, np.pi)
-    return lo + (hi - lo) * rng.random(arm.ndof)
 
 
 # singular poses per arm (elbow straight / wrist aligned): the pinv branch

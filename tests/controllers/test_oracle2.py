@@ -33,22 +33,11 @@ import armctl.arms
 import armctl.controllers as ac
 import oracle
 import oracle2
+from ctrlcases import ARMS, rand_q
 
-ARMS = ["threejoint", "ur5", "jaco2"]
 N_SLIDING, N_LIMITS, N_OBST, N_STACK = 400, 400, 300, 100
 TOL = 1e-12
 KAPPA_STRICT = 1e3
-
-
-@pytest.fixture(scope="module", params=ARMS)
-def arm(request):
-    return armctl.arms.load(request.param)
-
-
-def rand_q(rng, arm):
-    lo = np.where(arm.joint_limited, arm.q_min, -np.pi)
-    hi = np.where(arm.joint_limited, arm.q_max, np.pi)
-    return lo + (hi - lo) * rng.random(arm.ndof)
 
 
 def close(uc, uo, rel=TOL):
