@@ -7,7 +7,6 @@ import inspect
 import numpy as np
 import pytest
 
-import armctl.arms
 import armctl.controllers as ac
 from ctrlcases import params
 from armctl.controllers import _cctrl, _sliding

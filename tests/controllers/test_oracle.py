@@ -26,9 +26,7 @@ the others are compared too, at max(1e-12, 1e-16 kappa), and counted.
 import itertools
 
 import numpy as np
-import pytest
 
-import armctl.arms
 import armctl.controllers as ac
 import oracle
 from ctrlcases import ARMS, rand_q

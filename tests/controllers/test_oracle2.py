@@ -29,7 +29,6 @@ import copy
 import numpy as np
 import pytest
 
-import armctl.arms
 import armctl.controllers as ac
 import oracle
 import oracle2
