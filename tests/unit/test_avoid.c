@@ -25,15 +25,6 @@
 #define N ARMCTL_NMAX
 static double WS[8192], WO[4096];
 
-static double maxabs(const double *a, int n)
-{
-    double m = 0;
-    for (int i = 0; i < n; i++)
-        if (fabs(a[i]) > m)
-            m = fabs(a[i]);
-    return m;
-}
-
 static void gen(const armctl_null *c, const double q[], double u[])
 {
     double dq[N] = {0}, w[N * N];

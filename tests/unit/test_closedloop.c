@@ -53,6 +53,7 @@
 #include "jaco2.h"
 #include "threejoint.h"
 #include "ur5.h"
+#include "testutil.h"
 
 #define N ARMCTL_NMAX
 #define NTARGETS 20
@@ -160,12 +161,6 @@ static void plant_ee(plant *p, double x[3], double quat[4])
     assert_int_equal(armctl_rot_mat_to_quat(R, quat), ARMCTL_OK);
 }
 
-static double urand(unsigned long long *s)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
-}
-
 /* sigma_min of the controlled rows of J(q). */
 static double smin(const armctl_model *m, const int dof[6], const double q[])
 {
@@ -210,7 +205,7 @@ static void draw_target(unsigned long long *s, const armctl_model *m, const int 
         for (int i = 0; i < m->ndof; i++) {
             const double lo = m->joint_limited[i] ? m->q_min[i] : -3.141592653589793;
             const double hi = m->joint_limited[i] ? m->q_max[i] : 3.141592653589793;
-            q[i] = lo + (hi - lo) * urand(s);
+            q[i] = lo + (hi - lo) * urand_lcg(s);
         }
         m->T(q, m->ee_frame, T);
         const double d[3] = {T[3] - start[0], T[7] - start[1], T[11] - start[2]};
@@ -356,7 +351,7 @@ static void test_joint(void **state)
                 const double lo = am->joint_limited[i] ? am->q_min[i] : -3.141592653589793;
                 const double hi = am->joint_limited[i] ? am->q_max[i] : 3.141592653589793;
                 do
-                    tgt[i] = lo + (hi - lo) * urand(&s);
+                    tgt[i] = lo + (hi - lo) * urand_lcg(&s);
                 while (am->joint_limited[i] && fabs(tgt[i] - am->q_rest[i]) >= 3.141592653589793);
             }
             plant_reset(&p, am->q_rest, NULL);

@@ -14,17 +14,12 @@
 #include <string.h>
 
 #include "armctl/la.h"
+#include "testutil.h"
 
 #define N ARMCTL_NMAX
 #define TOL 1e-12
 /* pinv's work at 16 x 16: U, V, s and svd's copy of A (armctl_la_pinv_work(16, 16) = 784) */
 #define WORK_MAX (3 * N * N + N)
-
-static double urand(unsigned long long *s)
-{
-    *s ^= *s >> 12; *s ^= *s << 25; *s ^= *s >> 27;
-    return (double)((*s * 2685821657736338717ULL) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 static void rand_mat(unsigned long long *s, int m, int n, double A[])
 {
@@ -40,24 +35,6 @@ static void rand_spd(unsigned long long *s, int n, double A[])
     armctl_la_mul_nt(B, B, n, n, n, A);
     for (int i = 0; i < n; i++)
         A[i * n + i] += n;
-}
-
-static double maxabs(const double *a, int len)
-{
-    double m = 0;
-    for (int i = 0; i < len; i++)
-        if (fabs(a[i]) > m)
-            m = fabs(a[i]);
-    return m;
-}
-
-static double maxdiff(const double *a, const double *b, int len)
-{
-    double m = 0;
-    for (int i = 0; i < len; i++)
-        if (fabs(a[i] - b[i]) > m)
-            m = fabs(a[i] - b[i]);
-    return m;
 }
 
 static void hilbert(int n, double H[])

@@ -19,34 +19,11 @@
 #include "jaco2.h"
 #include "threejoint.h"
 #include "ur5.h"
+#include "testutil.h"
 
 #define N ARMCTL_NMAX
 /* workspace big enough for every controller over a 16-joint arm */
 static double WS[8192];
-
-static double urand(unsigned long long *s)
-{
-    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static void rand_q(unsigned long long *s, const armctl_model *m, double q[])
-{
-    for (int i = 0; i < m->ndof; i++) {
-        const double lo = m->joint_limited[i] ? m->q_min[i] : -3.0;
-        const double hi = m->joint_limited[i] ? m->q_max[i] : 3.0;
-        q[i] = lo + (hi - lo) * urand(s);
-    }
-}
-
-static double maxabs(const double *a, int n)
-{
-    double m = 0;
-    for (int i = 0; i < n; i++)
-        if (fabs(a[i]) > m)
-            m = fabs(a[i]);
-    return m;
-}
 
 /* M^-1 of the last step's inertia (c->M, armature included), independently of the step. */
 static void minv_of(const armctl_osc *c, double Minv[])

@@ -23,24 +23,6 @@
 #define N ARMCTL_NMAX
 static double WS[4096];
 
-static void rand_q(unsigned long long *s, const armctl_model *m, double q[])
-{
-    for (int i = 0; i < m->ndof; i++) {
-        const double lo = m->joint_limited[i] ? m->q_min[i] : -3.0;
-        const double hi = m->joint_limited[i] ? m->q_max[i] : 3.0;
-        q[i] = lo + (hi - lo) * urand(s);
-    }
-}
-
-static double maxabs(const double *a, int n)
-{
-    double m = 0;
-    for (int i = 0; i < n; i++)
-        if (fabs(a[i]) > m)
-            m = fabs(a[i]);
-    return m;
-}
-
 static void init_ok(armctl_sliding *c, const armctl_model *m, int cartesian)
 {
     armctl_sliding_config cfg;
