@@ -41,9 +41,15 @@ $(BIN)/test_stack: $$(STACK_CORE) $$(STACK_ARMS)
 TEST_OBJS_test_osc   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_osc += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 
-# test_closedloop: the C controllers driving MuJoCo 2.2 on the same model files.
-TEST_OBJS_test_closedloop   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
-TEST_CFLAGS_test_closedloop += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
+# test_closedloop and test_closedloop2: the C controllers driving MuJoCo 2.2 on
+# the same model files, through one plant (closedloop_plant.c).
+CLOSEDLOOP_PLANT_OBJ = $(BUILD)/tests/unit/closedloop_plant.o
+$(CLOSEDLOOP_PLANT_OBJ): tests/unit/closedloop_plant.c tests/unit/closedloop_plant.h $(wildcard tests/support/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Itests/support -DMODELS_DIR='"$(CURDIR)/sim/models"' -c -o $@ $<
+
+TEST_OBJS_test_closedloop   += $(CLOSEDLOOP_PLANT_OBJ) $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_closedloop += -Itests/unit -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 TEST_LIBS_test_closedloop   += $(MUJOCO_LIBS)
 
 # test_sliding, test_avoid (controllers part 2): Sliding, AvoidJointLimits and
@@ -53,9 +59,6 @@ TEST_CFLAGS_test_sliding += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_
 TEST_OBJS_test_avoid     += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_avoid   += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 
-# test_closedloop2 (controllers part 2 in closed loop) includes test_closedloop.c
-# for its plant and target helpers (one plant, not a copy).
-TEST_OBJS_test_closedloop2   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
-TEST_CFLAGS_test_closedloop2 += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
+TEST_OBJS_test_closedloop2   += $(CLOSEDLOOP_PLANT_OBJ) $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
+TEST_CFLAGS_test_closedloop2 += -Itests/unit -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 TEST_LIBS_test_closedloop2   += $(MUJOCO_LIBS)
-$(BIN)/test_closedloop2: tests/unit/test_closedloop.c

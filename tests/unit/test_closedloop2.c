@@ -1,10 +1,8 @@
 /* Closed loop, controllers part 2: Sliding, AvoidJointLimits, AvoidObstacles
  * and OSC on a wrong model, the C driving MuJoCo 2.2 in one process.
  *
- * The plant, its Jaco2 hand hold, the target rules and the part-1 OSC reach
- * are test_closedloop.c's (plant_open/reset/state/step/ee, draw_target,
- * the gains it states): that file is included below, with its main renamed,
- * so the two tests share one plant, not two copies of it.
+ * The plant, its Jaco2 hand hold and the target rule are test_closedloop's
+ * (closedloop_plant.h), as are the part-1 OSC gains it states.
  *
  * Pass criteria (issue 11), all on MuJoCo's own EE site / joint state:
  *  - Sliding, Cartesian (lamb = 30, abr_control's default; kd below): a
@@ -31,12 +29,29 @@
  *    out: without that anti-windup the start's large error winds it up and
  *    the planar arm stalls 0.29 m off on one target, measured).
  * Sliding's gains: see sliding_kd. */
-#define main closedloop_part1_main_
-#include "test_closedloop.c"
-#undef main
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
 
 #include "armctl/avoid.h"
+#include "armctl/la.h"
+#include "armctl/osc.h"
 #include "armctl/sliding.h"
+#include "closedloop_plant.h"
+#include "jaco2.h"
+#include "threejoint.h"
+#include "ur5.h"
+#include "testutil.h"
+
+#define N ARMCTL_NMAX
+#define NTARGETS 20
+#define SIM_STEPS 2000 /* 2 s at the models' 1 ms timestep */
+
+static double WS[8192];
 
 #define PI_ 3.141592653589793
 
