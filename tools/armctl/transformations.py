@@ -111,8 +111,7 @@ def quaternion_from_matrix(matrix, isprecise=False):
     del isprecise  # Shepperd's method is used either way (see module doc)
     R = _mat3(matrix)
     q = np.zeros(4)
-    check(_C.lib.armctl_rot_mat_to_quat(ptr(R), ptr(q)),
-                 "matrix")
+    check(_C.lib.armctl_rot_mat_to_quat(ptr(R), ptr(q)), "matrix")
     return q
 
 
@@ -121,8 +120,7 @@ def euler_matrix(ai, aj, ak, axes='sxyz'):
     a = _axes_id(axes)
     e = arr([ai, aj, ak], name="ai, aj, ak")
     R = np.zeros(9)
-    check(_C.lib.armctl_rot_euler_to_mat(ptr(e), a, ptr(R)),
-                 "ai, aj, ak")
+    check(_C.lib.armctl_rot_euler_to_mat(ptr(e), a, ptr(R)), "ai, aj, ak")
     return _hom(R.reshape(3, 3))
 
 
@@ -131,8 +129,7 @@ def euler_from_matrix(matrix, axes='sxyz'):
     a = _axes_id(axes)
     R = _mat3(matrix)
     e = np.zeros(3)
-    check(_C.lib.armctl_rot_mat_to_euler(ptr(R), a, ptr(e)),
-                 "matrix")
+    check(_C.lib.armctl_rot_mat_to_euler(ptr(R), a, ptr(e)), "matrix")
     return float(e[0]), float(e[1]), float(e[2])
 
 
@@ -141,8 +138,7 @@ def quaternion_from_euler(ai, aj, ak, axes='sxyz'):
     a = _axes_id(axes)
     e = arr([ai, aj, ak], name="ai, aj, ak")
     q = np.zeros(4)
-    check(_C.lib.armctl_rot_euler_to_quat(ptr(e), a, ptr(q)),
-                 "ai, aj, ak")
+    check(_C.lib.armctl_rot_euler_to_quat(ptr(e), a, ptr(q)), "ai, aj, ak")
     return q
 
 
@@ -151,8 +147,7 @@ def euler_from_quaternion(quaternion, axes='sxyz'):
     a = _axes_id(axes)
     q = arr(quaternion, (4,), "quaternion")
     e = np.zeros(3)
-    check(_C.lib.armctl_rot_quat_to_euler(ptr(q), a, ptr(e)),
-                 "quaternion")
+    check(_C.lib.armctl_rot_quat_to_euler(ptr(q), a, ptr(e)), "quaternion")
     return float(e[0]), float(e[1]), float(e[2])
 
 
@@ -176,9 +171,7 @@ def quaternion_about_axis(angle, axis):
     """Quaternion of a rotation by `angle` rad about `axis` (normalised)."""
     v = arr(axis, (3,), "axis")
     q = np.zeros(4)
-    check(_C.lib.armctl_rot_quat_from_axis_angle(ptr(v), float(angle),
-                                                                        ptr(q)),
-                 "angle, axis")
+    check(_C.lib.armctl_rot_quat_from_axis_angle(ptr(v), float(angle), ptr(q)), "angle, axis")
     return q
 
 
@@ -186,8 +179,7 @@ def quaternion_from_rotvec(rotvec):
     """Quaternion of a rotation vector (axis * angle, rad); exact near zero."""
     v = arr(rotvec, (3,), "rotvec")
     q = np.zeros(4)
-    check(_C.lib.armctl_rot_quat_from_rotvec(ptr(v), ptr(q)),
-                 "rotvec")
+    check(_C.lib.armctl_rot_quat_from_rotvec(ptr(v), ptr(q)), "rotvec")
     return q
 
 
@@ -195,8 +187,7 @@ def quaternion_to_rotvec(quaternion):
     """Rotation vector (axis * angle, angle in [0, pi]) of a quaternion."""
     q = arr(quaternion, (4,), "quaternion")
     v = np.zeros(3)
-    check(_C.lib.armctl_rot_quat_to_rotvec(ptr(q), ptr(v)),
-                 "quaternion")
+    check(_C.lib.armctl_rot_quat_to_rotvec(ptr(q), ptr(v)), "quaternion")
     return v
 
 
