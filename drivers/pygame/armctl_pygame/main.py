@@ -2,9 +2,11 @@
 
     armctl-pygame --plant threejoint [--clock realtime|lockstep] [--prefix P]
                   [--integrator rk4|euler] [--substeps N] [--watchdog-ms MS]
-                  [--duration S] [--view | --snapshot FILE]
+                  [--duration S] [--external-force FX,FY,FZ]
+                  [--view | --snapshot FILE | --record DIR] [--view-only --plane xy|xz|yz]
 """
 import argparse
+import math
 import os
 import sys
 
@@ -20,6 +22,9 @@ def parse(argv):
     ap.add_argument("--watchdog-ms", type=float, default=50.0,
                     help="realtime: COMMAND silence before the safe action; lockstep: re-publish timeout")
     ap.add_argument("--damping", type=float, default=20.0, help="joint damping of the safe action, N.m.s/rad")
+    ap.add_argument("--external-force", metavar="FX,FY,FZ", type=force,
+                    help="a constant world-frame force (N) on every link's centre of mass, a disturbance "
+                         "(abr_control's fake gravity in force_osc_xy_integrated_error)")
     ap.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds (0: run)")
     ap.add_argument("--url", default=None, help="LCM URL (default: $LCM_DEFAULT_URL)")
     ap.add_argument("--quiet", action="store_true")
@@ -32,6 +37,9 @@ def parse(argv):
     v.add_argument("--record", metavar="DIR", help="write every frame as DIR/frameNNNNNN.png (implies --view)")
     v.add_argument("--click", metavar="U,V", help="inject one click at that point (tests, demos)")
     v.add_argument("--fps", type=float, default=30.0)
+    v.add_argument("--ready", metavar="FILE",
+                   help="the viewer creates FILE once it listens and has drawn a STATE (for scripts that "
+                        "must not send a PATH or TARGET before the viewer can see it)")
     a = ap.parse_args(argv)
     if a.substeps < 1:
         ap.error(f"--substeps must be >= 1, not {a.substeps}")
@@ -43,14 +51,24 @@ def parse(argv):
         ap.error(f"--duration must be >= 0, not {a.duration}")
     if not a.fps > 0:
         ap.error(f"--fps must be > 0, not {a.fps}")
-    if a.snapshot or a.record or a.click:
+    if a.snapshot or a.record or a.click or a.ready:
         a.view = True
     return a
 
 
+def force(s):
+    try:
+        v = [float(x) for x in s.split(",")]
+    except ValueError:
+        v = []
+    if len(v) != 3 or not all(math.isfinite(x) for x in v):
+        raise argparse.ArgumentTypeError(f"three finite numbers FX,FY,FZ (N), not {s!r}")
+    return v
+
+
 def viewer_args(a, prefix):
     out = ["--arm", a.plant, "--prefix", prefix, "--fps", str(a.fps)]
-    for k in ("plane", "snapshot", "record", "click"):
+    for k in ("plane", "snapshot", "record", "click", "ready"):
         if getattr(a, k):
             out += ["--" + k, getattr(a, k)]
     return out
@@ -82,7 +100,8 @@ def main(argv=None):
     except Exception as e:
         raise SystemExit(f"armctl-pygame: cannot open LCM ({a.url or os.environ.get('LCM_DEFAULT_URL', 'default URL')}): {e}") \
             from None
-    plant = Plant(arm, dt=0.001, integrator=a.integrator, substeps=a.substeps, safe_damping=a.damping)
+    plant = Plant(arm, dt=0.001, integrator=a.integrator, substeps=a.substeps, safe_damping=a.damping,
+                  external_force=a.external_force)
     drv = Driver(plant, lc, prefix, lockstep=a.clock == "lockstep", watchdog_ms=a.watchdog_ms,
                  duration=a.duration)
     drv.install_signals()

@@ -1,6 +1,9 @@
 """The viewer of armctl-pygame: draws any arm's STATE over LCM (links, joints,
-target, obstacles from the daemon's INFO, time, mode and fault from STATUS) as
-a projection on a plane, and turns mouse clicks into TARGETs (armctl.client).
+the newest TARGET on the wire with its orientation, the planned path of the
+newest PATH (pathview.py: re-planned from the request, with the daemon's
+current step from STATUS), obstacles from the daemon's INFO, time, mode and
+fault from STATUS) as a projection on a plane, and turns mouse clicks into
+TARGETs (armctl.client).
 
 It runs in its own process (armctl-pygame --view starts it next to the plant),
 so drawing never slows the plant. Headless (SDL_VIDEODRIVER=dummy, the default
@@ -9,8 +12,9 @@ PNG on exit, --record DIR every frame.
 
 Input: click = TARGET at that point, ctrlr_dof the plane's two axes; arrow keys
 (left/right) with a target add the orientation angle about the plane's normal
-(ctrlr_dof + gamma, as abr_control's force_osc_xyg); shift+click moves obstacle 0
-(OBSTACLES); space toggles STOP / RESUME; q or Esc quits."""
+(ctrlr_dof + gamma, as abr_control's force_osc_xyg); shift+click moves the
+nearest obstacle of INFO's list there (or adds one), over OBSTACLES; space
+toggles STOP / RESUME; q or Esc quits."""
 import argparse
 import os
 import signal
@@ -24,6 +28,7 @@ AXES = {"x": 0, "y": 1, "z": 2}
 SIZE = (640, 640)
 BG, LINK, JOINT, EE, TARGET, OBST, TEXT = ((255, 255, 255), (40, 90, 200), (30, 30, 30), (0, 160, 0),
                                            (220, 30, 30), (255, 170, 0), (0, 0, 0))
+PATH, SETPOINT = (150, 150, 150), (200, 0, 200)   # planned path, its current row
 
 
 def choose_plane(arm):
@@ -67,7 +72,8 @@ class View:
 
 
 class Viewer:
-    def __init__(self, arm, prefix, plane=None, snapshot=None, record=None, click=None, fps=30.0):
+    def __init__(self, arm, prefix, plane=None, snapshot=None, record=None, click=None, fps=30.0,
+                 ready=None):
         import pygame
         from armctl import client, msgs
         self.pg = pygame
@@ -82,8 +88,13 @@ class Viewer:
         lc = lcm.LCM()
         # the newest task TARGET on the wire, whoever sent it (a script, the CLI, us)
         lc.subscribe(msgs.channel(prefix, "target"), self._on_target)
+        # the newest PATH request on the wire, re-planned (pathview.py)
+        lc.subscribe(msgs.channel(prefix, "path"), self._on_path)
         self.client = client.Client(prefix, lc=lc)   # its thread handles lc
-        self.target = None          # world point of the newest TARGET we sent
+        self.target = None          # world point of the newest TARGET or PATH target on the wire
+        self.target_dir = None      # its controlled orientation: the hand's x axis, world
+        self.path = None            # (seq, rows n x 3) of the newest PATH, or (seq, None, why)
+        self.ready = ready          # file to create once listening and a STATE is drawn
         self.gamma = 0.0
         self.obstacle = None
         self.stopped = False
@@ -104,6 +115,35 @@ class Viewer:
             return
         if t.kind == t.KIND_TASK and all(np.isfinite(t.position)):
             self.target = np.array(t.position, dtype=float)
+            self.target_dir = self._hand_axis(t) if any(t.ctrlr_dof[3:]) else None
+            self.path = None        # a TARGET replaces a path in progress
+
+    def _hand_axis(self, t):
+        from armctl import transformations as tf
+        if t.orient_repr == t.ORIENT_QUAT:
+            m = tf.quaternion_matrix(t.quat)
+        elif t.orient_repr == t.ORIENT_EULER:
+            m = tf.euler_matrix(*t.euler, axes=self.msgs.EULER_AXES[t.euler_axes])
+        else:
+            return None
+        return np.asarray(m)[:3, 0]
+
+    def _on_path(self, channel, data):
+        from .pathview import plan
+        try:
+            r = self.msgs.decode(self.msgs.path_request_t, data)
+        except self.msgs.DecodeError:
+            return
+        st, _ = self.client.latest("STATE")
+        try:
+            if st is None or st.n != self.arm.ndof:
+                raise ValueError("no STATE of this arm yet")
+            rows = plan(r, self.arm, np.array(st.q[:self.arm.ndof]))
+            self.path = (r.seq, rows, None)
+        except Exception as e:   # a request the daemon rejects too: nothing to draw
+            self.path = (r.seq, None, str(e))
+        self.target = np.array(r.target_position, dtype=float)
+        self.target_dir = None
 
     # ---- requests go through armctl.client in a thread: its acks never stall drawing
     def _request(self, what, fn):
@@ -128,9 +168,23 @@ class Viewer:
             self._request("target", lambda: self.client.send_target(p.tolist(), ctrlr_dof=dof))
 
     def move_obstacle(self, p):
-        r = 20.0 / self.view.scale   # 20 px
-        self.obstacle = (p, r)
-        self._request("obstacles", lambda: self.client.set_obstacles([list(p) + [r]]))
+        """The nearest obstacle of INFO's list (in the plane) moves to p, radius kept;
+        without one, a 20 px obstacle is added."""
+        info, _ = self.client.latest("INFO")
+        obs = []
+        if info is not None:
+            o = info.obstacles
+            obs = [list(o.center[i]) + [o.radius[i]] for i in range(o.n)]
+        ab = [self.view.a, self.view.b]
+        if obs:
+            k = min(range(len(obs)), key=lambda i: np.linalg.norm(np.array(obs[i])[ab] - p[ab]))
+            c = np.array(obs[k][:3])
+            c[ab] = p[ab]       # the normal coordinate stays
+            obs[k] = c.tolist() + [obs[k][3]]
+        else:
+            obs = [list(p) + [20.0 / self.view.scale]]
+        self.obstacle = obs
+        self._request("obstacles", lambda: self.client.set_obstacles(obs))
 
     def toggle_stop(self):
         self.stopped = not self.stopped
@@ -164,11 +218,28 @@ class Viewer:
             for i in range(info.obstacles.n):
                 c, r = info.obstacles.center[i], info.obstacles.radius[i]
                 pg.draw.circle(scr, OBST, v.px(c), max(2, int(r * v.scale)))
+        lines = [f"{self.arm.name}  plane {self.plane}"]
+        if self.path is not None:
+            seq, rows, why = self.path
+            if rows is not None and len(rows) > 1:
+                pts = [v.px(r) for r in rows[::max(1, len(rows) // 400)]] + [v.px(rows[-1])]
+                pg.draw.lines(scr, PATH, False, pts, 2)
+            following = status is not None and status.path_seq == seq and status.path_steps > 0
+            if following and rows is not None:
+                pg.draw.circle(scr, SETPOINT, v.px(rows[min(status.path_step, len(rows) - 1)]), 5)
+            lines.append(f"path {status.path_step}/{status.path_steps}" if following else
+                         f"path {seq}: {why}" if why else "path (not followed)")
+        elif status is not None and status.path_steps > 0:
+            lines.append(f"path {status.path_step}/{status.path_steps} (request not seen)")
         if self.target is not None:
             x, y = v.px(self.target)
             pg.draw.line(scr, TARGET, (x - 8, y - 8), (x + 8, y + 8), 3)
             pg.draw.line(scr, TARGET, (x - 8, y + 8), (x + 8, y - 8), 3)
-        lines = [f"{self.arm.name}  plane {self.plane}"]
+            if self.target_dir is not None:
+                d = np.array([self.target_dir[v.a], self.target_dir[v.b]])
+                if np.linalg.norm(d) > 1e-6:
+                    d = 30 * d / np.linalg.norm(d)
+                    pg.draw.line(scr, TARGET, (x, y), (int(x + d[0]), int(y - d[1])), 2)
         if st is not None and st.n == self.arm.ndof:
             pts = [v.px(np.zeros(3))] + [v.px(self.arm.Tx(f, st.q)) for f in self.chain]
             pg.draw.lines(scr, LINK, False, pts, 6)
@@ -176,6 +247,9 @@ class Viewer:
                 pg.draw.circle(scr, JOINT, p, 7)
             pg.draw.circle(scr, EE, pts[-1], 6)
             lines.append(f"t {st.utime / 1e6:8.3f} s")
+            if self.ready is not None:
+                open(self.ready, "w").close()
+                self.ready = None
         else:
             lines.append("waiting for STATE" if st is None else f"STATE has {st.n} joints, not {self.arm.ndof}")
         if status is not None:
@@ -260,13 +334,14 @@ def main(argv=None):
     ap.add_argument("--click", type=parse_point, help="inject one click at U,V once a STATE is drawn")
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--duration", type=float, default=0.0, help="wall seconds (0: until closed)")
+    ap.add_argument("--ready", help="create this file once listening and a STATE is drawn")
     a = ap.parse_args(argv)
     headless_default()
     from .main import load_arm
     arm = load_arm(a.arm)
     if a.record:
         os.makedirs(a.record, exist_ok=True)
-    v = Viewer(arm, (a.prefix or arm.name).upper(), a.plane, a.snapshot, a.record, None, a.fps)
+    v = Viewer(arm, (a.prefix or arm.name).upper(), a.plane, a.snapshot, a.record, None, a.fps, a.ready)
     if a.click is not None:
         p = np.zeros(3)
         p[v.view.a], p[v.view.b] = a.click[0], a.click[1]
