@@ -3,7 +3,7 @@ over SECONDS of wall time, how many of the 1 kHz STATEs were published
 (from STATE seq) and received, and the viewer's frame rate. Run inside
 tests/netns-run; prints one JSON line.
 
-    realtime.py ARM SECONDS"""
+    realtime.py ARM SECONDS [PLANT OPTIONS, e.g. --sched-fifo 10]"""
 import json
 import re
 import select
@@ -25,7 +25,7 @@ def main():
     # fingerprint and utime; decoded and checked after the window)
     lc.subscribe("RT_STATE", lambda ch, d: got.append((time.monotonic(), d)))
     p = subprocess.Popen([sys.executable, "-m", "armctl_pygame.main", "--plant", arm, "--prefix", "RT",
-                          "--clock", "realtime", "--view", "--quiet"], stderr=subprocess.PIPE, text=True)
+                          "--clock", "realtime", "--view", "--quiet"] + sys.argv[3:], stderr=subprocess.PIPE, text=True)
     out = {}
     try:
         t_end = time.monotonic() + 15

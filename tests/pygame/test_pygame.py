@@ -127,30 +127,88 @@ def test_click_in_viewer_reaches_and_snapshot_shows_it(tmp_path):
 
 def test_realtime_rate_while_viewer_draws():
     """Realtime, 10 s, the viewer drawing in its own process: >= 99 % of the
-    1 kHz STATEs published (from STATE seq), the viewer at >= 20 fps."""
-    p, out = netns(REPO / "tests" / "pygame" / "realtime.py", "threejoint", 10, timeout=90)
+    1 kHz STATEs published (from STATE seq), the viewer at >= 20 fps (both
+    printed: pytest -s)."""
+    p, out = netns(REPO / "tests" / "pygame" / "realtime.py", "threejoint", 10, "--sched-fifo", 10, timeout=90)
     print("realtime:", out)   # the measured rate and frame rate, for the log (pytest -s)
     assert "error" not in out, out
     # The viewer runs in its own process: a plant it blocked would publish at
-    # about its 30 fps (3 %). The rate itself is the machine's (100 % measured
-    # alone, 95-97.5 % with other builds running on the 2 CPUs: niced Python
-    # starved for > 100 ms restarts its deadlines, as armsim does), so it is
-    # reported here and only a plant below 90 % fails.
-    assert out["published_fraction"] >= 0.90, out
+    # about its 30 fps (3 %). The plant runs under SCHED_FIFO 10 (--sched-fifo,
+    # as armctld's; the viewer stays SCHED_OTHER): without it, niced under
+    # load 3-5 on the 2 shared CPUs, it published 87 % (starved for > 100 ms
+    # it restarts its deadlines, as armsim does); with it 100 %, niced too.
+    assert out["published_fraction"] >= 0.99, out
     assert out["received_fraction"] >= 0.95, out
     assert out["viewer_fps"] is not None and out["viewer_fps"] >= 20, out
     assert out["rc"] == 0, out
 
 
-def test_example_force_osc_xyg_headless(tmp_path):
-    """drivers/pygame/examples/force_osc_xyg.py (daemon config + client script):
-    reaches [x y] within 1 mm and gamma within 0.01 rad, and leaves its PNG
-    (the other examples run the same way; the time budget keeps one here)."""
+def test_viewer_input_and_record(tmp_path):
+    """Events posted into pygame's event queue, through the real daemon: a
+    click is a TARGET [x y]; the left arrow the same point with gamma 0.1
+    (ctrlr_dof x y g); shift+click an OBSTACLES message with an obstacle there,
+    which INFO then carries and the next frame draws; space stops (STATUS
+    STOPPED) and space resumes (RUNNING). --record wrote every frame, numbered
+    in order, the arm moving between the first and the last."""
     import pygame
-    p, out = netns(REPO / "drivers" / "pygame" / "examples" / "force_osc_xyg.py", "--out", tmp_path)
-    assert out["ok"] and out["rc"] == [0, 0], out
-    assert out["final_error_m"] < 1e-3 and out["gamma_error_rad"] < 1e-2, out
-    img = pygame.image.load(out["png"])
-    from armctl_pygame.viewer import EE, View
-    v = View(arms.load("threejoint"), "xy")
-    assert tuple(img.get_at(v.px(out["ee"])))[:3] == EE
+    from armctl_pygame.viewer import EE, LINK, OBST
+    rec = tmp_path / "rec"
+    p, out = netns(REPO / "tests" / "pygame" / "viewer_input.py", rec)
+    assert "error" not in out and out["rc"] == [0, 0], out
+    assert out["click"]["ctrlr_dof"] == [True, True, False, False, False, False], out
+    assert np.allclose(out["click"]["position"][:2], 1.5, atol=0.02), out   # the clicked pixel's point
+    assert out["arrow"]["ctrlr_dof"] == [True, True, False, False, False, True], out
+    assert out["arrow"]["position"] == out["click"]["position"], out
+    assert abs(out["arrow"]["gamma"] - 0.1) < 1e-9, out
+    assert out["obstacles"]["n"] == 1 and np.allclose(out["obstacles"]["center"], [-1.5, 1.0, 0.0], atol=0.02), out
+    assert out["targets_after_shift_click"] == 2, out   # a shift+click is not a TARGET
+    assert tuple(out["obstacle_pixel"]) == OBST, out
+    assert out["space"] == [out["control_ops"]["stop"], out["control_ops"]["resume"]], out
+    files = sorted(rec.iterdir())
+    assert [f.name for f in files] == [f"frame{i:06d}.png" for i in range(1, out["frames"] + 1)], files
+    assert len(files) >= 10, files
+    mtimes = [f.stat().st_mtime_ns for f in files]
+    assert mtimes == sorted(mtimes)
+    imgs = [pygame.surfarray.array3d(pygame.image.load(str(f))) for f in files]
+    # (a frame drawn before the first STATE says "waiting for STATE" and has no arm)
+    arm_drawn = [i for i, img in enumerate(imgs)
+                 if np.sum(np.all(img == LINK, axis=-1)) > 200 and np.sum(np.all(img == EE, axis=-1)) > 20]
+    assert len(arm_drawn) >= 5 and arm_drawn == list(range(arm_drawn[0], len(imgs))), arm_drawn
+    first, last = imgs[arm_drawn[0]], imgs[-1]
+    # the arm moved: its link pixels differ
+    assert np.sum(np.all(first == LINK, axis=-1) != np.all(last == LINK, axis=-1)) > 200
+
+
+def test_view_only_watches_armsim_ur5(tmp_path):
+    """--view-only --plant ur5 --plane xz draws armsim's UR5 from its STATE
+    (armsim lockstep without a daemon: it holds its start pose)."""
+    import pygame
+    from armctl_pygame.viewer import EE, LINK, View
+    png = tmp_path / "ur5.png"
+    p, out = netns(REPO / "tests" / "pygame" / "view_only.py", png)
+    assert out["viewer_rc"] == 0 and out["sim_rc"] == 0 and out["q"], out
+    arm = arms.load("ur5")
+    v = View(arm, "xz")
+    img = pygame.image.load(str(png))
+    q = np.array(out["q"])
+    assert tuple(img.get_at(v.px(arm.Tx("EE", q))))[:3] == EE
+    # the upper arm (shoulder to elbow, 0.425 m along x at this pose) is a link
+    mid = 0.5 * (arm.Tx("joint1:anchor", q) + arm.Tx("joint2:anchor", q))
+    assert tuple(img.get_at(v.px(mid)))[:3] == LINK
+    assert np.sum(np.all(pygame.surfarray.array3d(img) == LINK, axis=-1)) > 500
+
+
+def test_real_window_under_xvfb(tmp_path):
+    """Xvfb, SDL's x11 driver, a real window: `xwd -root` shows the arm (EE
+    and every link's middle by pixels, inside the 640 x 640 window)."""
+    from armctl_pygame.viewer import SIZE
+    grab = tmp_path / "grab.png"
+    p, out = netns(REPO / "tests" / "pygame" / "xwindow.py", grab)
+    assert "error" not in out and out["plant_rc"] == 0, out
+    assert "SDL video driver x11" in out["plant_stderr"], out
+    assert out["window"][2:] == list(SIZE), out
+    assert out["pixels"]["EE"] == out["want"]["EE"], out
+    for k, c in out["pixels"].items():
+        if k != "EE":
+            assert c == out["want"]["LINK"], (k, out)
+    assert grab.is_file()

@@ -27,6 +27,9 @@ def parse(argv):
                          "(abr_control's fake gravity in force_osc_xy_integrated_error)")
     ap.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds (0: run)")
     ap.add_argument("--url", default=None, help="LCM URL (default: $LCM_DEFAULT_URL)")
+    ap.add_argument("--sched-fifo", metavar="PRIO", type=int,
+                    help="realtime: run the plant (not its viewer) under SCHED_FIFO at PRIO, as armctld "
+                         "--sched-fifo (a warning if not permitted); the plant sleeps between its periods")
     ap.add_argument("--quiet", action="store_true")
     v = ap.add_argument_group("viewer (its own process; headless without $DISPLAY)")
     v.add_argument("--view", action="store_true", help="open the viewer next to the plant")
@@ -49,6 +52,8 @@ def parse(argv):
         ap.error(f"--damping must be >= 0, not {a.damping}")
     if not a.duration >= 0:
         ap.error(f"--duration must be >= 0, not {a.duration}")
+    if a.sched_fifo is not None and not 1 <= a.sched_fifo <= 99:
+        ap.error(f"--sched-fifo must be 1..99, not {a.sched_fifo}")
     if not a.fps > 0:
         ap.error(f"--fps must be > 0, not {a.fps}")
     if a.snapshot or a.record or a.click or a.ready:
@@ -112,6 +117,13 @@ def main(argv=None):
     if a.view:
         import subprocess
         view = subprocess.Popen([sys.executable, "-m", "armctl_pygame.viewer"] + viewer_args(a, prefix))
+    if a.sched_fifo is not None:
+        # after the viewer started: a child would inherit the policy
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(a.sched_fifo))
+        except OSError as e:
+            print(f"armctl-pygame: warning: SCHED_FIFO {a.sched_fifo} not permitted ({e}); running without",
+                  file=sys.stderr)
     try:
         drv.run()
     finally:

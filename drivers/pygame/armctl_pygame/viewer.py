@@ -197,7 +197,7 @@ class Viewer:
             self.stop = True
         elif ev.type == pg.MOUSEBUTTONDOWN and ev.button == 1:
             p = self.view.world(ev.pos)
-            if pg.key.get_mods() & pg.KMOD_SHIFT or getattr(ev, "shift", False):
+            if pg.key.get_mods() & pg.KMOD_SHIFT:
                 self.move_obstacle(p)
             else:
                 self.send_target(p)
@@ -267,27 +267,27 @@ class Viewer:
     def save(self, path):
         self.pg.image.save(self.screen, path)
 
-    def run(self, duration=0.0):
+    def frame(self):
+        """One frame: the queued input events, a drawing, --record's file, the
+        injected click (after the first STATE). Returns the STATE drawn or None."""
         pg = self.pg
-        period = 1.0 / self.fps
-        t0 = time.monotonic()
-        nxt = t0
-        while not self.stop and (duration <= 0 or time.monotonic() - t0 < duration):
-            for ev in pg.event.get():
-                self.handle(ev)
-            st = self.draw()
-            if self.t_first is None:
-                self.t_first = time.monotonic()
-            self.frames += 1
-            if self.record:
-                self.save(os.path.join(self.record, f"frame{self.frames:06d}.png"))
-            if self.click is not None and st is not None:
-                # an injected click, as a user's: through pygame's event queue
-                pos = self.view.px(self.click)
-                pg.event.post(pg.event.Event(pg.MOUSEBUTTONDOWN, pos=pos, button=1))
-                self.click = None
-            nxt += period
-            time.sleep(max(0.0, nxt - time.monotonic()))
+        for ev in pg.event.get():
+            self.handle(ev)
+        st = self.draw()
+        if self.t_first is None:
+            self.t_first = time.monotonic()
+        self.frames += 1
+        if self.record:
+            self.save(os.path.join(self.record, f"frame{self.frames:06d}.png"))
+        if self.click is not None and st is not None:
+            # an injected click, as a user's: through pygame's event queue
+            pos = self.view.px(self.click)
+            pg.event.post(pg.event.Event(pg.MOUSEBUTTONDOWN, pos=pos, button=1))
+            self.click = None
+        return st
+
+    def close(self):
+        """--snapshot's file, then the client and pygame; returns the mean frame rate."""
         if self.snapshot:
             # stopped before the first STATE came (a short run, a slow start):
             # give it a moment, a lockstep plant re-publishes its state
@@ -296,10 +296,21 @@ class Viewer:
                 time.sleep(0.02)
             self.draw()
             self.save(self.snapshot)
-        elapsed = time.monotonic() - (self.t_first or t0)
+        elapsed = time.monotonic() - (self.t_first or time.monotonic())
         self.client.close()
-        pg.quit()
+        self.pg.quit()
         return self.frames / elapsed if elapsed > 0 else 0.0
+
+    def run(self, duration=0.0):
+        """Frames at --fps until closed, q, a signal or `duration` wall seconds; the frame rate."""
+        period = 1.0 / self.fps
+        t0 = time.monotonic()
+        nxt = t0
+        while not self.stop and (duration <= 0 or time.monotonic() - t0 < duration):
+            self.frame()
+            nxt += period
+            time.sleep(max(0.0, nxt - time.monotonic()))
+        return self.close()
 
 
 def headless_default():
@@ -352,8 +363,9 @@ def main(argv=None):
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, on_signal)
     v.stop = bool(STOP)
+    driver = v.pg.display.get_driver()
     fps = v.run(a.duration)
-    print(f"armctl-pygame viewer: {v.frames} frames, {fps:.1f} fps", file=sys.stderr)
+    print(f"armctl-pygame viewer: {v.frames} frames, {fps:.1f} fps, SDL video driver {driver}", file=sys.stderr)
     return 0
 
 

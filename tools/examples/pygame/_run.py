@@ -54,7 +54,11 @@ def run(name, body, plant_args=()):
                               "--clock", clock, "--quiet", "--snapshot", str(png), "--ready", str(ready)]
                              + list(plant_args))
     daemon = subprocess.Popen([str(BUILD / "bin" / "armctld"), "--config", str(HERE / f"{name}.conf"),
-                               "--arm", arm_spec, "--prefix", prefix, "--clock", clock, "--quiet"])
+                               "--arm", arm_spec, "--prefix", prefix, "--clock", clock, "--quiet"]
+                              # lockstep's stale-state watchdog is wall time: a loaded machine (the
+                              # tests run examples side by side on 2 CPUs) paused this Python plant
+                              # past the default 500 ms once
+                              + (["--stale-ms", "3000"] if clock == "lockstep" else []))
     out = {"example": name}
     try:
         with client.Client(prefix) as c:

@@ -37,7 +37,7 @@ def body(c, arm):
         near.append(best[0])
         errs.append(settle(c, arm, [x, y, 0.0], [0, 1], seconds=3.0, tol=2e-2))
     ok = min(near) > OBSTACLE[3]
-    return {"errors_m": errs, "closest_link_to_centre_m": near, "final_error": max(errs) if ok else 1.0,
+    return {"errors_m": errs, "closest_link_to_centre_m": near, "obstacle": MOVED, "final_error": max(errs) if ok else 1.0,
             "bound": 5e-3, "unit": "m"}
 
 

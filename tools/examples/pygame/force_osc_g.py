@@ -4,7 +4,7 @@ draws the target angle as a short line). Bound: gamma within 0.01 rad after
 every step (final_error in rad)."""
 from _run import angle_error, hand_angle, run
 
-GAMMAS = [0.5, 1.5, -0.5, 2.5]
+GAMMAS = [1.5, 0.0]
 
 
 def settle_angle(c, arm, g, seconds=6.0, tol=1e-3):

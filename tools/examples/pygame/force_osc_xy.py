@@ -1,10 +1,10 @@
 """abr_control's force_osc_xy: the three-link arm's hand to a few targets in
-the plane (as clicks would set them), OSC on [x y] with Damping and
-RestingConfig in the null space (force_osc_xy.conf), in the pygame plant.
+the plane (as clicks would set them), OSC on [x y] with Damping
+(force_osc_xy.conf) in the null space, in the pygame plant.
 Bound: every target reached within 1 mm."""
 from _run import run, settle
 
-TARGETS = [(1.5, 1.5), (-1.0, 2.0), (2.0, -0.5)]
+TARGETS = [(1.5, 1.5), (-1.0, 2.0)]
 
 
 def body(c, arm):

@@ -15,7 +15,7 @@ def body(c, arm):
     c.send_target(goal, ctrlr_dof="xy")
     without = settle(c, arm, goal, [0, 1], seconds=4.0)
     c.set_gains(ki=1e-3)
-    with_ki = settle(c, arm, goal, [0, 1], seconds=15.0)
+    with_ki = settle(c, arm, goal, [0, 1], seconds=8.0)
     return {"error_without_ki_m": without, "error_with_ki_m": with_ki,
             "final_error": with_ki if without >= 5e-3 else 1.0, "bound": 1e-3, "unit": "m"}
 

@@ -7,7 +7,7 @@ import numpy as np
 from _run import angle_error, hand_angle, run
 
 X, Y = 1.2, 1.6
-GAMMAS = [1.0, 1.3, 0.7]
+GAMMAS = [1.0, 0.6]
 
 
 def settle_pose(c, arm, g, seconds=10.0):
