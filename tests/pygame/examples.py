@@ -7,6 +7,7 @@ line, with wall_s}. Run inside tests/netns-run.
 The examples bound themselves by simulated time, so running several at once
 changes only the wall time, not their results."""
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -23,9 +24,13 @@ def main():
     while todo or running:
         while todo and len(running) < jobs:
             n = todo.pop(0)
+            # its own multicast port: udpm delivers every packet of a group and port
+            # to every LCM instance on it, which filters channels in user space, so
+            # examples sharing one would wake each other's processes 4000 times a second
+            env = dict(os.environ, LCM_DEFAULT_URL=f"udpm://239.255.76.67:{7700 + len(results) + len(running)}?ttl=0")
             running[n] = (time.monotonic(), subprocess.Popen(
                 [sys.executable, str(EXAMPLES / f"{n}.py"), "--out", str(out_dir)],
-                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True))
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env))
         for n, (t0, p) in list(running.items()):
             if p.poll() is None:
                 continue

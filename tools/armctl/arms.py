@@ -462,3 +462,13 @@ class Arm:
         self._d.osc_terms(_ptr(q), _ptr(dq), f, None if x is None else _ptr(x),
                           _ptr(T), _ptr(J), _ptr(M), _ptr(g), _ptr(c))
         return T, J, M, g, c
+
+    def osc_terms_into(self, frame_id, q, dq, T, J, M, g, cdq):
+        """osc_terms of frame id frame_id (frame_id(name); no offset) into
+        caller-owned float64 C-contiguous arrays allocated once: q, dq, g, cdq
+        of ndof, T of 16, J of 6 ndof, M of ndof^2 (T..cdq may be None).
+        Unchecked, for a loop that calls it thousands of times a second with
+        values it knows are finite (the pygame plant's integrator): a wrong
+        size or dtype is the caller's bug, as in C."""
+        a = lambda x: None if x is None else x.ctypes.data
+        self._d.osc_terms(q.ctypes.data, dq.ctypes.data, frame_id, None, a(T), a(J), a(M), a(g), a(cdq))

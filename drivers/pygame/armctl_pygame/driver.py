@@ -10,7 +10,7 @@ import numpy as np
 
 from armctl import msgs
 
-from .gate import ACCEPTED, Gate
+from .gate import Gate
 
 D = msgs.driver_status_t
 C = msgs.command_t
@@ -56,7 +56,7 @@ class Driver:
     # ---- messages
     def _on_command(self, channel, data):
         v = self.gate.offer(data, now_us(), self.awaited if self.lockstep else -1)
-        if v == ACCEPTED and self.lockstep:
+        if v == self.gate.ACCEPTED and self.lockstep:
             self.answered = True
 
     def _encode_state(self):

@@ -1,64 +1,80 @@
-"""COMMAND acceptance rules, the Python mirror of drivers/mujoco/armsim_cmd.c
-(lcmtypes/README.md "Sequence numbers" and "Lockstep"): checked decoding
-(armctl.msgs.decode: size, fingerprint), then msg_check's command rules (mode,
-joint count, finite torque), then order / duplicate / stale."""
-import math
+"""The pygame plant's COMMAND gate: drivers/mujoco/armsim_cmd.c itself (the
+rules of lcmtypes/README.md "Sequence numbers" and "Lockstep": checked
+decoding, msg_check's command rules, then order / duplicate / stale), through
+$BUILD/libpygame_gate.so (drivers/pygame/c/pygame_gate.c), so armsim and this
+plant accept COMMANDs by one implementation. The gate's memory is a block
+allocated once here; offer() allocates nothing in C."""
+import ctypes
 
-from armctl import msgs
+from armctl import _ffi, _lib, msgs
+from armctl._ffi import I, S, V
 
+I64 = ctypes.c_int64
 C = msgs.command_t
-ACCEPTED, DUPLICATE, REJECTED = 1, 0, -1
-REASONS = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
+STATUS_FIELDS = ("command_seq", "command_state_seq", "command_age_us", "commands_applied", "commands_duplicate",
+                 "rejected_size", "rejected_fingerprint", "rejected_joint_count", "rejected_nonfinite",
+                 "rejected_range", "rejected_stale", "rejected_invalid", "rejected_order", "last_reject_reason")
+_so = None
+
+
+def _load():
+    global _so
+    if _so is None:
+        path = _lib.build_dir() / "libpygame_gate.so"
+        if not path.exists():
+            raise OSError(f"armctl-pygame: {path} not found; run `make` in {_lib.REPO}")
+        _so = ctypes.CDLL(str(path))
+    return _so
+
+
+_C = _ffi.Binding({
+    "pygame_gate_sizeof": ([], S),
+    "armsim_cmd_init": ([V, I, I64], None),
+    "armsim_cmd_offer": ([V, ctypes.c_char_p, S, I64, I64], I),
+    "pygame_gate_newest": ([V, ctypes.POINTER(I), ctypes.POINTER(ctypes.c_double), ctypes.POINTER(I64),
+                            ctypes.POINTER(I64)], I),
+    "pygame_gate_status": ([V, I64, ctypes.POINTER(I64)], None),
+}, loader=_load)
+
+
+def _verdict(name):
+    return ctypes.c_int.in_dll(_load(), "pygame_gate_" + name).value
+
+
+class Newest:
+    """The newest applied COMMAND's fields the plant uses."""
+    __slots__ = ("mode", "tau", "seq")
+
+    def __init__(self, mode, tau, seq):
+        self.mode, self.tau, self.seq = mode, tau, seq
 
 
 class Gate:
     def __init__(self, ndof, watchdog_us):
-        self.ndof = ndof
-        self.watchdog_us = watchdog_us
-        self.newest = None          # the newest applied command_t
+        L = _C.lib
+        self.ACCEPTED, self.DUPLICATE, self.REJECTED = (_verdict(n) for n in ("accepted", "duplicate", "rejected"))
+        self._g = ctypes.create_string_buffer(L.pygame_gate_sizeof() + 16)
+        self._addr = (ctypes.addressof(self._g) + 15) & ~15   # aligned for the C struct
+        L.armsim_cmd_init(self._addr, ndof, watchdog_us)
+        self._mode, self._tau, self._seq, self._wall = I(), (ctypes.c_double * 16)(), I64(), I64()
+        self._status = (I64 * 15)()
+        self.newest = None          # the newest applied COMMAND (a Newest), None before the first
         self.newest_wall_us = 0
-        self.applied = 0
-        self.duplicates = 0
-        self.rejected = dict.fromkeys(REASONS, 0)
-        self.last_reason = 0
-
-    def _reject(self, reason):
-        self.rejected[reason] += 1
-        self.last_reason = REASONS.index(reason) + 1   # ARMCTL_MSG_* (0 is OK)
-        return REJECTED
 
     def offer(self, data, now_us, awaited_state_seq=-1):
-        try:
-            c = msgs.decode(C, data)
-        except msgs.DecodeError as e:
-            return self._reject(e.reason)
-        if c.mode not in (C.MODE_HOLD, C.MODE_TORQUE):
-            return self._reject("invalid")
-        if not (1 <= c.n <= C.NMAX and c.n == self.ndof):
-            return self._reject("joint_count")
-        if c.mode == C.MODE_TORQUE and not all(math.isfinite(x) for x in c.tau[:c.n]):
-            return self._reject("nonfinite")
-        if self.newest is not None and c.seq <= self.newest.seq:
-            if c.seq == self.newest.seq and c.state_seq == self.newest.state_seq:
-                self.duplicates += 1
-                return DUPLICATE
-            # a lower seq is a restarted daemon only after a watchdog's silence
-            if now_us - self.newest_wall_us < self.watchdog_us:
-                return self._reject("order")
-        if awaited_state_seq >= 0 and c.state_seq != awaited_state_seq:
-            return self._reject("stale")
-        self.newest = c
-        self.newest_wall_us = now_us
-        self.applied += 1
-        return ACCEPTED
+        """armsim_cmd_offer on one raw buffer received at wall time now_us; returns
+        its verdict (self.ACCEPTED, .DUPLICATE, .REJECTED)."""
+        L = _C.lib
+        v = L.armsim_cmd_offer(self._addr, data, len(data), now_us, awaited_state_seq)
+        if v == self.ACCEPTED:
+            L.pygame_gate_newest(self._addr, ctypes.byref(self._mode), self._tau, ctypes.byref(self._seq),
+                                 ctypes.byref(self._wall))
+            self.newest = Newest(self._mode.value, list(self._tau), self._seq.value)
+            self.newest_wall_us = self._wall.value
+        return v
 
     def fill_status(self, m, now_us):
-        have = self.newest is not None
-        m.command_seq = self.newest.seq if have else -1
-        m.command_state_seq = self.newest.state_seq if have else -1
-        m.command_age_us = now_us - self.newest_wall_us if have else -1
-        m.commands_applied = self.applied
-        m.commands_duplicate = self.duplicates
-        for r in REASONS:
-            setattr(m, "rejected_" + r, self.rejected[r])
-        m.last_reject_reason = self.last_reason
+        """The gate's part of a driver_status_t m (armsim_cmd_status) at wall time now_us."""
+        _C.lib.pygame_gate_status(self._addr, now_us, self._status)
+        for k, v in zip(STATUS_FIELDS, self._status):
+            setattr(m, k, v)

@@ -43,16 +43,14 @@ class Plant:
         self.external_force = f
         self._coms = [fr for fr, k in zip(arm.frames, arm.frame_kinds) if k == "com"]
         self.frame = arm.ee_frame
-        # the generated osc_terms through the descriptor armctl.arms loaded, into
-        # buffers allocated once: Arm.osc_terms validates and allocates on
-        # every call, which at 4 calls per RK4 step is most of a 1 ms period
-        # on a loaded machine (the plant's own q, dq are always finite)
+        # the generated osc_terms (Arm.osc_terms_into, unchecked) into buffers
+        # allocated once: Arm.osc_terms validates and allocates on every call,
+        # which at 4 calls per RK4 step is most of a 1 ms period on a loaded
+        # machine (the plant's own q, dq are always finite)
         n = arm.ndof
         self._fid = arm.frame_id(arm.ee_frame)
         self._buf = [np.zeros(16), np.zeros(6 * n), np.zeros(n * n), np.zeros(n), np.zeros(n)]
         self._qb, self._dqb = np.zeros(n), np.zeros(n)
-        self._ptrs = [b.ctypes.data for b in self._buf]
-        self._osc = arm._d.osc_terms
         self.tau_max = np.where(np.isfinite(arm.tau_max) & (arm.tau_max > 0), arm.tau_max, np.inf)
         self.reset()
 
@@ -66,7 +64,7 @@ class Plant:
         n = self.n
         self._qb[:] = q
         self._dqb[:] = dq
-        self._osc(self._qb.ctypes.data, self._dqb.ctypes.data, self._fid, None, *self._ptrs)
+        self.arm.osc_terms_into(self._fid, self._qb, self._dqb, *self._buf)
         M = self._buf[2].reshape(n, n).copy()
         M[np.diag_indices(n)] += self.arm.armature
         return M, self._buf[3].copy(), self._buf[4].copy()

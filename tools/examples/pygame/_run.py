@@ -51,8 +51,10 @@ def run(name, body, plant_args=()):
     arm_spec = conf_arm(name)
     arm = arms.load(arm_spec)   # generates a model file's C once (cached) before the processes do
     plant = subprocess.Popen([sys.executable, "-m", "armctl_pygame.main", "--plant", arm_spec, "--prefix", prefix,
-                              "--clock", clock, "--quiet", "--snapshot", str(png), "--ready", str(ready)]
-                             + list(plant_args))
+                              "--clock", clock, "--quiet", "--snapshot", str(png), "--ready", str(ready),
+                              # MuJoCo's semi-implicit Euler (as abr_control's own PyGame arm sims
+                              # step): a third of RK4's cost per step; these examples need no more
+                              "--integrator", "euler"] + list(plant_args))
     daemon = subprocess.Popen([str(BUILD / "bin" / "armctld"), "--config", str(HERE / f"{name}.conf"),
                                "--arm", arm_spec, "--prefix", prefix, "--clock", clock, "--quiet"]
                               # lockstep's stale-state watchdog is wall time: a loaded machine (the
