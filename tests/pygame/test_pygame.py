@@ -212,3 +212,69 @@ def test_real_window_under_xvfb(tmp_path):
         if k != "EE":
             assert c == out["want"]["LINK"], (k, out)
     assert grab.is_file()
+
+
+def test_osc_terms_into_matches_osc_terms():
+    """The plant's unchecked Arm.osc_terms_into writes exactly what osc_terms returns."""
+    arm = arms.load("threejoint")
+    n = arm.ndof
+    rng = np.random.default_rng(5)
+    bufs = [np.zeros(16), np.zeros(6 * n), np.zeros(n * n), np.zeros(n), np.zeros(n)]
+    for _ in range(5):
+        q, dq = rng.uniform(-3, 3, n), rng.uniform(-2, 2, n)
+        arm.osc_terms_into(arm.frame_id("EE"), q, dq, *bufs)
+        for got, want in zip(bufs, arm.osc_terms("EE", q, dq)):
+            assert np.array_equal(got, want.ravel())
+
+
+def test_external_force_is_the_potentials_gradient():
+    """--external-force F on every link's COM: tau = sum J_com^T F equals the
+    finite-difference gradient of the work sum F . p_com(q) (central, h 1e-6)."""
+    arm = arms.load("threejoint")
+    F = np.array([0.3, -2.0, 0.7])
+    p = Plant(arm, external_force=F)
+    coms = [f for f, k in zip(arm.frames, arm.frame_kinds) if k == "com"]
+    assert len(coms) == 3
+    work = lambda q: sum(F @ arm.Tx(c, q) for c in coms)
+    q = np.array([0.4, -1.1, 2.0])
+    h = 1e-6
+    fd = np.array([(work(q + h * e) - work(q - h * e)) / (2 * h) for e in np.eye(3)])
+    assert np.allclose(p.external_torque(q), fd, atol=1e-8), (p.external_torque(q), fd)
+    assert np.abs(fd).max() > 1.0
+    # and it moves the arm: from rest with zero motor torque, against a plant without it
+    a, b = Plant(arm, external_force=F), Plant(arm)
+    for _ in range(200):
+        a.step(np.zeros(3))
+        b.step(np.zeros(3))
+    assert np.allclose(b.q, arm.q_rest) and np.abs(a.q - arm.q_rest).max() > 1e-3
+    assert np.array_equal(a.tau_applied, np.zeros(3))   # STATE's tau is the motors' only
+
+
+@pytest.mark.parametrize("kind", ["linear", "ellipse", "points"])
+def test_viewer_replans_the_path_the_client_requested(kind):
+    """pathview.plan on the path_request_t armctl.client builds (from where the
+    hand is) gives the client's own plan row for row: the viewer draws the
+    daemon's path (same C planner, same request)."""
+    import types
+    from armctl import client
+    from armctl.path_planners import position_profiles as pp, velocity_profiles as vp
+    from armctl_pygame.pathview import plan
+    arm = arms.load("threejoint")
+    q = np.array([0.3, 1.0, 0.5])
+    here = arm.Tx("EE", q)
+    fake = types.SimpleNamespace(frame_id=lambda name, timeout: -1,
+                                 _baseline=lambda timeout: (None, None, types.SimpleNamespace(x=here)))
+    # (FromPoints: 3 points, so y is 3 x 3, the case where rows and points can be mixed up)
+    pos = {"linear": pp.Linear, "ellipse": lambda: pp.Ellipse(horz_stretch=0.5, plane="xy"),
+           "points": lambda: pp.FromPoints([0, 0.3, 1], [[0, 0.5, 1], [0, 0.1, 1], [0, 0.0, 1]])}[kind]()
+    r, want = client.Client.path_request(fake, [1.0, 2.5, 0.0], 1.0, pos, vp.Gaussian(dt=0.001, acceleration=2.0),
+                                         ctrlr_dof="xy")
+    assert r.start_from_current
+    r = msgs_roundtrip(r)
+    got = plan(r, arm, q)
+    assert got.shape == want.position_path.shape and np.array_equal(got, want.position_path)
+
+
+def msgs_roundtrip(r):
+    from armctl import msgs
+    return msgs.decode(msgs.path_request_t, r.encode())
