@@ -8,7 +8,6 @@ link middles. Run inside tests/netns-run.
     xwindow.py GRAB_PNG"""
 import json
 import os
-import pathlib
 import signal
 import struct
 import subprocess

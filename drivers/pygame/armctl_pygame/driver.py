@@ -1,12 +1,9 @@
 """The LCM side of the pygame plant: STATE out, COMMAND in, DRIVER status,
 in the realtime or the lockstep clock, exactly as armsim does it
 (lcmtypes/README.md; drivers/mujoco/armsim.c is the reference)."""
-import math
 import select
 import signal
 import time
-
-import numpy as np
 
 from armctl import msgs
 
@@ -53,7 +50,11 @@ class Driver:
         self.state_bytes = b""
         lc.subscribe(msgs.channel(prefix, "command"), self._on_command)
 
-    # ---- messages
+    # ---- messages: every one leaves through _publish and arrives through
+    # _on_command (the place for a MAC step, issue 21's authentication)
+    def _publish(self, channel, data):
+        self.lc.publish(channel, data)
+
     def _on_command(self, channel, data):
         v = self.gate.offer(data, now_us(), self.awaited if self.lockstep else -1)
         if v == self.gate.ACCEPTED and self.lockstep:
@@ -73,7 +74,7 @@ class Driver:
     def publish_state(self, fresh=True):
         if fresh:
             self._encode_state()
-        self.lc.publish(self.ch_state, self.state_bytes)
+        self._publish(self.ch_state, self.state_bytes)
         if self.on_state is not None and fresh:
             self.on_state(self.seq, self.utime, self.p.q.copy(), self.p.dq.copy())
 
@@ -101,7 +102,7 @@ class Driver:
         m.last_trip_wall_us = self.last_trip_wall if self.trips else -1
         m.last_trip_utime = self.last_trip_utime if self.trips else -1
         m.lockstep_timeouts = self.lockstep_timeouts
-        self.lc.publish(self.ch_driver, m.encode())
+        self._publish(self.ch_driver, m.encode())
         self.driver_last_us = now
 
     def set_mode(self, mode, cause, now):

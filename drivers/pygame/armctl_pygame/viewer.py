@@ -96,7 +96,6 @@ class Viewer:
         self.path = None            # (seq, rows n x 3) of the newest PATH, or (seq, None, why)
         self.ready = ready          # file to create once listening and a STATE is drawn
         self.gamma = 0.0
-        self.obstacle = None
         self.stopped = False
         self.stop = False
         self.frames = 0
@@ -183,7 +182,6 @@ class Viewer:
             obs[k] = c.tolist() + [obs[k][3]]
         else:
             obs = [list(p) + [20.0 / self.view.scale]]
-        self.obstacle = obs
         self._request("obstacles", lambda: self.client.set_obstacles(obs))
 
     def toggle_stop(self):
