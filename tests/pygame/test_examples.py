@@ -67,7 +67,7 @@ def test_every_listed_example_is_there():
 @pytest.mark.parametrize("name", sorted(ISSUE))
 def test_example(results, name):
     import pygame
-    from armctl_pygame.viewer import BG, EE, LINK, OBST, PATH, View
+    from armctl_pygame.viewer import BG, EE, LINK, OBST, PATH, TARGET, View
     o = results[name]
     assert "error" not in o and o["rc"] == [0, 0] and o["exit"] == 0, o
     assert o["final_error"] <= ISSUE[name], o
@@ -86,5 +86,9 @@ def test_example(results, name):
     pixels = pygame.surfarray.array3d(img).reshape(-1, 3)
     if "_position_" in name:   # the planned path: a curve of grey pixels
         assert np.sum(np.all(pixels == PATH, axis=1)) > 150, name
+    if name == "force_osc_g":   # the target angle: a short line out of the hand, along gamma
+        ex, ey = v.px(arm.Tx("EE", q))
+        g = o["target_gamma"]
+        assert tuple(img.get_at((round(ex + 20 * np.cos(g)), round(ey - 20 * np.sin(g)))))[:3] == TARGET
     if name == "avoid_obstacles":
         assert px(np.array(o["obstacle"][:3])) == OBST

@@ -113,7 +113,8 @@ class Viewer:
         except self.msgs.DecodeError:
             return
         if t.kind == t.KIND_TASK and all(np.isfinite(t.position)):
-            self.target = np.array(t.position, dtype=float)
+            # an orientation-only target (force_osc_g) has no point to mark
+            self.target = np.array(t.position, dtype=float) if any(t.ctrlr_dof[:3]) else None
             self.target_dir = self._hand_axis(t) if any(t.ctrlr_dof[3:]) else None
             self.path = None        # a TARGET replaces a path in progress
 
@@ -233,11 +234,15 @@ class Viewer:
             x, y = v.px(self.target)
             pg.draw.line(scr, TARGET, (x - 8, y - 8), (x + 8, y + 8), 3)
             pg.draw.line(scr, TARGET, (x - 8, y + 8), (x + 8, y - 8), 3)
-            if self.target_dir is not None:
-                d = np.array([self.target_dir[v.a], self.target_dir[v.b]])
-                if np.linalg.norm(d) > 1e-6:
-                    d = 30 * d / np.linalg.norm(d)
-                    pg.draw.line(scr, TARGET, (x, y), (int(x + d[0]), int(y - d[1])), 2)
+        if self.target_dir is not None:
+            # the target orientation's hand axis, at the target point (or the hand)
+            at = self.target if self.target is not None else (
+                self.arm.Tx(self.arm.ee_frame, st.q) if st is not None and st.n == self.arm.ndof else None)
+            d = np.array([self.target_dir[v.a], self.target_dir[v.b]])
+            if at is not None and np.linalg.norm(d) > 1e-6:
+                x, y = v.px(at)
+                d = 30 * d / np.linalg.norm(d)
+                pg.draw.line(scr, TARGET, (x, y), (int(x + d[0]), int(y - d[1])), 2)
         if st is not None and st.n == self.arm.ndof:
             pts = [v.px(np.zeros(3))] + [v.px(self.arm.Tx(f, st.q)) for f in self.chain]
             pg.draw.lines(scr, LINK, False, pts, 6)
@@ -254,7 +259,8 @@ class Viewer:
             S = self.msgs.status_t
             mode = next((k[5:] for k in dir(S) if k.startswith("MODE_") and getattr(S, k) == status.mode), "?")
             fault = next((k[6:] for k in dir(S) if k.startswith("FAULT_") and getattr(S, k) == status.fault), "?")
-            lines.append(f"mode {mode}  fault {fault}  |e| {status.error_pos * 1e3:.1f} mm")
+            e = f"|e| {status.error_pos * 1e3:.1f} mm" + (f"  {status.error_orient:.3f} rad" if status.error_orient else "")
+            lines.append(f"mode {mode}  fault {fault}  {e}")
         if self.t_first is not None and self.frames > 1:
             lines.append(f"{self.frames / (time.monotonic() - self.t_first):.0f} fps")
         for i, s in enumerate(lines):

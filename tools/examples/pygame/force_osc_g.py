@@ -22,7 +22,7 @@ def body(c, arm):
     for g in GAMMAS:
         c.send_target([0.0, 0.0, 0.0], abg=[0.0, 0.0, g], ctrlr_dof="g")
         errs.append(settle_angle(c, arm, g))
-    return {"errors_rad": errs, "final_error": max(errs), "bound": 1e-2, "unit": "rad"}
+    return {"errors_rad": errs, "target_gamma": GAMMAS[-1], "final_error": max(errs), "bound": 1e-2, "unit": "rad"}
 
 
 if __name__ == "__main__":
