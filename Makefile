@@ -59,7 +59,9 @@ LDFLAGS ?=
 
 # Evaluated lazily (=), so they run after `make deps` has installed pkg-config files.
 LCM_CFLAGS   = $(shell pkg-config --cflags lcm)
-LCM_LIBS     = $(shell pkg-config --libs lcm)
+# libsodium rides with LCM: every program that links the message objects
+# ($(ARMCTL_MSG_OBJS), core/daemon/msg_auth.c) links LCM too.
+LCM_LIBS     = $(shell pkg-config --libs lcm libsodium)
 CMOCKA_LIBS  = $(shell pkg-config --libs cmocka)
 MUJOCO_LIBS  = -lmujoco
 OSMESA_LIBS  = -lOSMesa -lz

@@ -108,10 +108,11 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     if (!d->cfg.quiet)
         fprintf(stderr, "armctld: %s (%d joints, %d frames) from %s, controller %s, %s clock at %g Hz, "
-                "channels %s_*\n", d->m->name, d->n, d->m->nframes, d->arm.so_path,
+                "channels %s_*%s\n", d->m->name, d->n, d->m->nframes, d->arm.so_path,
                 d->controller == ARMCTLD_OSC ? "osc" : d->controller == ARMCTLD_JOINT ? "joint" :
                 d->controller == ARMCTLD_SLIDING ? "sliding" : "floating",
-                d->cfg.lockstep ? "lockstep" : "realtime", d->cfg.rate_hz, d->cfg.prefix);
+                d->cfg.lockstep ? "lockstep" : "realtime", d->cfg.rate_hz, d->cfg.prefix,
+                d->auth.on ? ", authenticated (--key)" : "");
     armctld_io_publish_info(d, 0);
     armctld_io_publish_status(d, 0, armctld_wall_us());
     rc = armctld_loop_run(d, &g_stop);

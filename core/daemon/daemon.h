@@ -31,6 +31,7 @@
 #include "armctl/path.h"
 #include "armctl/sliding.h"
 #include "armlcm_arm_info_t.h"
+#include "msg_auth.h"
 #include "msg_check.h"
 
 #define ARMCTLD_ERRLEN 512
@@ -55,6 +56,7 @@ typedef struct armctld_config {
     int lockstep;              /* --clock lockstep */
     double rate_hz;            /* control rate (realtime), 1000 */
     char lcm_url[512];         /* "" = $LCM_DEFAULT_URL, else LCM's default */
+    char key_file[512];        /* --key: "" = no authentication (msg_auth.h) */
     /* gains and null space, as a GAINS message would carry them (n, rest_q,
      * rest_mask are completed from the arm once it is loaded) */
     double kp, ko, kv, ki;     /* OSC: 100, 100, 20, 0 */
@@ -174,6 +176,7 @@ typedef struct armctld {
 
     /* LCM */
     lcm_t *lc;
+    armctl_auth auth;          /* --key: signs COMMAND/STATUS, verifies every input */
     char ch_state[64], ch_command[64], ch_target[64], ch_path[64], ch_gains[64],
          ch_control[64], ch_obstacles[64], ch_status[64], ch_info[64];
 
@@ -292,14 +295,16 @@ int armctld_safety_control(armctld *d, const armlcm_control_t *c, int64_t now_us
                            int *reason);
 
 /* ---- daemon_io.c ----------------------------------------------------------------- */
-/* Create LCM (before the first tick) and subscribe every input channel. */
+/* Load the --key file if any, create LCM (before the first tick) and
+ * subscribe every input channel. */
 int armctld_io_open(armctld *d, char *err, size_t errlen);
 void armctld_io_close(armctld *d);
 /* Count a rejection on a channel (status_t CHANNEL_*). */
 void armctld_io_reject(armctld *d, int channel, int reason);
 /* Encode and publish a COMMAND for the newest state (HOLD or TORQUE tau). */
 void armctld_io_publish_command(armctld *d, int mode, const double tau[], int64_t utime);
-/* Publish the last COMMAND again, byte for byte (lockstep duplicate). */
+/* Publish the last COMMAND again, byte for byte (lockstep duplicate); with a
+ * key, the same message under a new auth_counter and MAC. */
 void armctld_io_republish_command(armctld *d);
 void armctld_io_publish_status(armctld *d, int64_t now_us, int64_t wall_us);
 void armctld_io_publish_info(armctld *d, int64_t now_us);

@@ -27,6 +27,9 @@ void armctld_cli_usage(FILE *f)
         "                        lockstep (one COMMAND per STATE, control on the state's utime)\n"
         "  --rate HZ             control rate, Hz (default 1000; lockstep: the states' rate)\n"
         "  --lcm-url URL         LCM provider (default $LCM_DEFAULT_URL, else LCM's default)\n"
+        "  --key FILE            authenticate every message (lcmtypes/README.md \"Authentication\"):\n"
+        "                        FILE holds 32 raw key bytes, mode 600 (python -m armctl.auth keygen);\n"
+        "                        inputs without a valid MAC/counter are dropped (REASON_AUTH)\n"
         "  --config FILE         GKeyFile with group [armctld] and these option names as keys\n"
         "                        (examples: core/daemon/examples/); the command line overrides it\n"
         "\n");

@@ -174,6 +174,10 @@ int armctld_config_set(armctld_config *c, const char *name, const char *v, char 
         if (strlen(v) >= sizeof c->lcm_url)
             FAIL("--lcm-url: too long");
         strcpy(c->lcm_url, v);
+    } else if (!strcmp(name, "key")) {
+        if (!*v || strlen(v) >= sizeof c->key_file)
+            FAIL("--key: '%s' is empty or too long", v);
+        strcpy(c->key_file, v);
     } else if (!strcmp(name, "kp")) {
         return gain(name, v, &c->kp, err, errlen);
     } else if (!strcmp(name, "ko")) {

@@ -51,13 +51,34 @@ static int client_order_ok(int64_t seq, int64_t last)
     return last < 0 || seq > last;
 }
 
+/* With a key, a message is authenticated before anything else reads it
+ * (the MAC covers the whole buffer): 1 = go on, 0 = rejected (AUTH). */
+static int authentic(armctld *d, const lcm_recv_buf_t *rb, const char *ch, int channel)
+{
+    int reason = 0;
+    if (armctl_auth_verify(&d->auth, ch, rb->data, rb->data_size, armctl_auth_now_us(), &reason)) {
+        armctld_io_reject(d, channel, reason);
+        return 0;
+    }
+    return 1;
+}
+
+/* Sign buf (a no-op without a key) and publish it. */
+static void publish(armctld *d, const char *ch, unsigned char *buf, int len)
+{
+    if (len <= 0 || armctl_auth_sign(&d->auth, ch, buf, (size_t)len, armctl_auth_now_us()))
+        return;
+    lcm_publish(d->lc, ch, buf, (unsigned)len);
+}
+
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     armctld *d = user;
     armlcm_state_t s;
     int reason = 0;
     int64_t wall = armctld_wall_us();
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_STATE))
+        return;
     if (armctl_msg_decode_state(rb->data, rb->data_size, &s, &reason) ||
         armctl_msg_check_state(&s, d->n, &reason)) {
         armctld_io_reject(d, ARMLCM_STATUS_T_CHANNEL_STATE, reason);
@@ -107,7 +128,8 @@ static void on_target(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armctld *d = user;
     armlcm_target_t t;
     int reason = 0;
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_TARGET))
+        return;
     if (armctl_msg_decode_target(rb->data, rb->data_size, &t, &reason) ||
         armctl_msg_check_target(&t, d->n, d->m->nframes, &reason))
         goto reject;
@@ -139,7 +161,8 @@ static void on_path(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armctld *d = user;
     armlcm_path_request_t p;
     int reason = 0;
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_PATH))
+        return;
     if (armctl_msg_decode_path_request(rb->data, rb->data_size, &p, &reason) ||
         armctl_msg_check_path_request(&p, d->m->nframes, &reason))
         goto reject;
@@ -165,7 +188,8 @@ static void on_gains(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armlcm_gains_t g, old = d->gains;
     int reason = 0;
     double all[11];
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_GAINS))
+        return;
     if (armctl_msg_decode_gains(rb->data, rb->data_size, &g, &reason) ||
         armctl_msg_check_gains(&g, d->n, &reason))
         goto reject;
@@ -195,7 +219,8 @@ static void on_control(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armctld *d = user;
     armlcm_control_t c;
     int reason = 0;
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_CONTROL))
+        return;
     if (armctl_msg_decode_control(rb->data, rb->data_size, &c, &reason) ||
         armctl_msg_check_control(&c, &reason))
         goto reject;
@@ -216,7 +241,8 @@ static void on_obstacles(const lcm_recv_buf_t *rb, const char *ch, void *user)
     armctld *d = user;
     armlcm_obstacles_t o;
     int reason = 0;
-    (void)ch;
+    if (!authentic(d, rb, ch, ARMLCM_STATUS_T_CHANNEL_OBSTACLES))
+        return;
     if (armctl_msg_decode_obstacles(rb->data, rb->data_size, &o, &reason) ||
         armctl_msg_check_obstacles(&o, &reason))
         goto reject;
@@ -251,6 +277,12 @@ int armctld_io_open(armctld *d, char *err, size_t errlen)
     snprintf(d->ch_obstacles, sizeof d->ch_obstacles, "%s_OBSTACLES", p);
     snprintf(d->ch_status, sizeof d->ch_status, "%s_STATUS", p);
     snprintf(d->ch_info, sizeof d->ch_info, "%s_INFO", p);
+    armctl_auth_off(&d->auth);
+    if (d->cfg.key_file[0]) {
+        int rc = armctl_auth_load_key(&d->auth, d->cfg.key_file, err, errlen);
+        if (rc != ARMCTL_OK)
+            return rc;
+    }
     /* lcm_create runs udpm's self-test: before the first tick, on purpose */
     d->lc = lcm_create(url);
     if (!d->lc) {
@@ -291,16 +323,14 @@ void armctld_io_publish_command(armctld *d, int mode, const double tau[], int64_
     if (mode == ARMLCM_COMMAND_T_MODE_TORQUE)
         memcpy(c.tau, tau, sizeof(double) * (size_t)d->n);
     d->cmd_len = armlcm_command_t_encode(d->cmd_buf, 0, (int)sizeof d->cmd_buf, &c);
-    if (d->cmd_len > 0)
-        lcm_publish(d->lc, d->ch_command, d->cmd_buf, (unsigned)d->cmd_len);
+    publish(d, d->ch_command, d->cmd_buf, d->cmd_len);
     d->cmd_state_seq = c.state_seq;
     d->cmd_state_utime = c.state_utime;
 }
 
 void armctld_io_republish_command(armctld *d)
 {
-    if (d->cmd_len > 0)
-        lcm_publish(d->lc, d->ch_command, d->cmd_buf, (unsigned)d->cmd_len);
+    publish(d, d->ch_command, d->cmd_buf, d->cmd_len);   /* re-signed: a new counter */
 }
 
 /* Median of the window's values (copied to scratch: nothing allocated). */
@@ -394,11 +424,11 @@ void armctld_io_publish_status(armctld *d, int64_t now_us, int64_t wall_us)
     s.rejected_stale = d->rejected[ARMCTL_MSG_STALE];
     s.rejected_invalid = d->rejected[ARMCTL_MSG_INVALID];
     s.rejected_order = d->rejected[ARMCTL_MSG_ORDER];
+    s.rejected_auth = d->rejected[ARMCTL_MSG_AUTH];
     s.last_reject_reason = (int8_t)d->last_reject_reason;
     s.last_reject_channel = (int8_t)d->last_reject_channel;
     len = armlcm_status_t_encode(d->status_buf, 0, (int)sizeof d->status_buf, &s);
-    if (len > 0)
-        lcm_publish(d->lc, d->ch_status, d->status_buf, (unsigned)len);
+    publish(d, d->ch_status, d->status_buf, len);
     d->last_status_us = now_us;
     d->status_now = 0;
 }

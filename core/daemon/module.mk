@@ -3,13 +3,15 @@
 # ($(BUILD)/bin/armctld; its modules are listed in core/daemon/daemon.h).
 #
 # Exported:
-#   ARMCTL_MSG_OBJS    the two objects; link them before $(BUILD)/libarmctl.a
-#                      (PATH checks use the planner's profile constructors)
-#                      and $(LIBARMLCM) $(LCM_LIBS)
+#   ARMCTL_MSG_OBJS    the objects (msg_decode, msg_check, msg_auth); link them
+#                      before $(BUILD)/libarmctl.a (PATH checks use the
+#                      planner's profile constructors) and $(LIBARMLCM)
+#                      $(LCM_LIBS) (which carries libsodium for msg_auth)
 #   ARMCTL_MSG_CFLAGS  -I for their headers and the generated armlcm ones
 #   ARMCTLD_BIN        the daemon
 #   ARMCTLD_OBJS       its objects except main (armctld.o), for tests that link them
-ARMCTL_MSG_OBJS   := $(BUILD)/core/daemon/msg_decode.o $(BUILD)/core/daemon/msg_check.o
+ARMCTL_MSG_OBJS   := $(BUILD)/core/daemon/msg_decode.o $(BUILD)/core/daemon/msg_check.o \
+                     $(BUILD)/core/daemon/msg_auth.o
 ARMCTL_MSG_CFLAGS  = -Icore/daemon $(LCMTYPES_CFLAGS)
 
 # The build tree, repository and Python are compiled in, so `--arm NAME` and

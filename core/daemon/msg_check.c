@@ -65,6 +65,7 @@ const char *armctl_msg_reason_name(int reason)
     case ARMCTL_MSG_STALE:       return "stale";
     case ARMCTL_MSG_INVALID:     return "invalid";
     case ARMCTL_MSG_ORDER:       return "order";
+    case ARMCTL_MSG_AUTH:        return "auth";
     default:                     return "unknown";
     }
 }

@@ -44,11 +44,12 @@ enum armctl_msg_reason {
     ARMCTL_MSG_RANGE       = ARMLCM_STATUS_T_REASON_RANGE,
     ARMCTL_MSG_STALE       = ARMLCM_STATUS_T_REASON_STALE,
     ARMCTL_MSG_INVALID     = ARMLCM_STATUS_T_REASON_INVALID,
-    ARMCTL_MSG_ORDER       = ARMLCM_STATUS_T_REASON_ORDER
+    ARMCTL_MSG_ORDER       = ARMLCM_STATUS_T_REASON_ORDER,
+    ARMCTL_MSG_AUTH        = ARMLCM_STATUS_T_REASON_AUTH   /* msg_auth.h */
 };
 
 /* Number of armctl_msg_reason values (for counter arrays). */
-#define ARMCTL_MSG_NREASONS 9
+#define ARMCTL_MSG_NREASONS 10
 
 /* Largest |norm - 1| accepted for a quaternion in TARGET/PATH (the daemon normalises). */
 #define ARMCTL_MSG_QUAT_TOL 1e-3

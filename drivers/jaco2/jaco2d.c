@@ -53,7 +53,7 @@ static void on_signal(int sig)
 }
 
 typedef struct options {
-    const char *sdk, *sim_sdk, *prefix, *url, *stats;
+    const char *sdk, *sim_sdk, *prefix, *url, *stats, *key;
     double watchdog_ms, home_speed;
     long period_us, latency_us, timeout_us;
     int home, sign_check, quiet;
@@ -68,6 +68,7 @@ typedef struct drv {
     lcm_t *lc;
     char ch_state[96], ch_command[96], ch_driver[96], ch_hand[96];
     armsim_cmd_gate gate;
+    armctl_auth auth;                 /* --key (off without) */
     int64_t watchdog_us;
     int64_t seq, utime, driver_seq, driver_last_us;
     int mode, cause;
@@ -103,6 +104,9 @@ static void usage(FILE *f)
         "  --prefix P          channels P_STATE, P_COMMAND, P_DRIVER, P_HAND (default JACO2)\n"
         "  --clock realtime    the only clock (the arm does not wait)\n"
         "  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's default)\n"
+        "  --key FILE          authenticate (lcmtypes/README.md \"Authentication\"): sign STATE,\n"
+        "                      drop COMMAND / HAND without a valid MAC (FILE: 32 raw bytes,\n"
+        "                      mode 600); only those arriving = no COMMAND (position hold)\n"
         "  --watchdog-ms MS    no valid COMMAND for MS ms -> position mode at the current pose\n"
         "                      (default 50; the actuators' own fallback is at 200)\n"
         "  --period-us US      bus cycle and STATE period (default 2000: 500 Hz)\n"
@@ -161,6 +165,7 @@ static int parse_args(int argc, char **argv, options *o)
         else if (!strcmp(a, "--sim-sdk")) o->sim_sdk = v;
         else if (!strcmp(a, "--prefix")) o->prefix = v;
         else if (!strcmp(a, "--lcm-url")) o->url = v;
+        else if (!strcmp(a, "--key")) o->key = v;
         else if (!strcmp(a, "--stats")) o->stats = v;
         else if (!strcmp(a, "--clock")) {
             if (strcmp(v, "realtime")) {
@@ -230,7 +235,7 @@ static void publish_state(drv *d)
     }
     st.has_tau = 1;
     len = armlcm_state_t_encode(d->buf, 0, BUFSZ, &st);
-    if (len > 0)
+    if (len > 0 && armctl_auth_sign(&d->auth, d->ch_state, d->buf, (size_t)len, armctl_auth_now_us()) == ARMCTL_OK)
         lcm_publish(d->lc, d->ch_state, d->buf, (unsigned)len);
     d->state_published++;
 }
@@ -299,8 +304,8 @@ static void on_hand(const lcm_recv_buf_t *rb, const char *ch, void *user)
     static const int lim[J2_NFINGERS] = { 1, 1, 1 };
     static const double lo[J2_NFINGERS] = { J2_FINGER_OPEN_RAD, J2_FINGER_OPEN_RAD, J2_FINGER_OPEN_RAD };
     static const double hi[J2_NFINGERS] = { J2_FINGER_CLOSED_RAD, J2_FINGER_CLOSED_RAD, J2_FINGER_CLOSED_RAD };
-    (void)ch;
-    if (armctl_msg_decode_hand(rb->data, rb->data_size, &h, NULL) != ARMCTL_OK ||
+    if (armctl_auth_verify(&d->auth, ch, rb->data, rb->data_size, armctl_auth_now_us(), NULL) != ARMCTL_OK ||
+        armctl_msg_decode_hand(rb->data, rb->data_size, &h, NULL) != ARMCTL_OK ||
         armctl_msg_check_hand(&h, J2_NFINGERS, lim, lo, hi, NULL) != ARMCTL_OK ||
         (d->hand_seq >= 0 && h.seq <= d->hand_seq)) {
         d->aux_rejected++;
@@ -621,6 +626,11 @@ int main(int argc, char **argv)
 
     if (rc)
         return rc == 1 ? 0 : 2;
+    armctl_auth_off(&d.auth);
+    if (d.o.key && armctl_auth_load_key(&d.auth, d.o.key, err, sizeof err)) {
+        fprintf(stderr, "jaco2d: --key: %s\n", err);
+        return 2;
+    }
     real = d.o.sdk != NULL;
     lib = real ? d.o.sdk : d.o.sim_sdk;
     snprintf(d.ch_state, sizeof d.ch_state, "%s_STATE", d.o.prefix);
@@ -629,6 +639,8 @@ int main(int argc, char **argv)
     snprintf(d.ch_hand, sizeof d.ch_hand, "%s_HAND", d.o.prefix);
     d.watchdog_us = (int64_t)llround(d.o.watchdog_ms * 1000.0);
     armsim_cmd_init(&d.gate, J2_NJOINTS, d.watchdog_us);
+    if (d.auth.on)
+        armsim_cmd_auth(&d.gate, &d.auth, d.ch_command);
     d.seq = -1;
     d.hand_seq = -1;
     d.mode = ARMLCM_DRIVER_STATUS_T_MODE_SAFE;

@@ -72,7 +72,7 @@ static int64_t now_us(void)
 }
 
 typedef struct options {
-    const char *arm, *prefix, *url, *snapshot, *record;
+    const char *arm, *prefix, *url, *snapshot, *record, *key;
     int lockstep;
     double dt, watchdog_ms, fps, damping, duration;
     int quiet;
@@ -94,6 +94,9 @@ static void usage(FILE *f)
         "                      (step only when the COMMAND answering the last STATE arrives)\n"
         "  --dt S              physics and STATE period, s (default 0.001)\n"
         "  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's default)\n"
+        "  --key FILE          authenticate (lcmtypes/README.md \"Authentication\"): sign STATE,\n"
+        "                      drop COMMAND / HAND / SIM without a valid MAC (FILE: 32 raw\n"
+        "                      bytes, mode 600); only those arriving = no COMMAND (safe action)\n"
         "  --watchdog-ms MS    realtime: no valid COMMAND for MS ms -> zero torque plus joint\n"
         "                      damping, a counted trip, resume on the next valid COMMAND;\n"
         "                      lockstep: re-publish the unanswered STATE every MS ms (default 50)\n"
@@ -150,6 +153,7 @@ static int parse_args(int argc, char **argv, options *o)
         if (!strcmp(a, "--arm")) o->arm = v;
         else if (!strcmp(a, "--prefix")) o->prefix = v;
         else if (!strcmp(a, "--lcm-url")) o->url = v;
+        else if (!strcmp(a, "--key")) o->key = v;
         else if (!strcmp(a, "--snapshot")) o->snapshot = v;
         else if (!strcmp(a, "--record")) o->record = v;
         else if (!strcmp(a, "--clock")) {
@@ -447,6 +451,7 @@ typedef struct sim {
     lcm_t *lc;
     char ch_state[96], ch_command[96], ch_driver[96], ch_hand[96], ch_sim[96];
     armsim_cmd_gate gate;
+    armctl_auth auth;           /* --key (off without) */
     int64_t period_us, watchdog_us;
 
     int64_t seq;                /* seq of the newest STATE published (-1: none) */
@@ -478,7 +483,8 @@ static void publish_state(sim *s)
     st.has_tau = 1;
     memcpy(st.tau, s->p.tau_applied, sizeof(double) * (size_t)s->p.n);
     len = armlcm_state_t_encode(s->buf, 0, BUFSZ, &st);
-    if (len > 0)
+    /* signed on every publish: a lockstep re-publish gets a new counter */
+    if (len > 0 && armctl_auth_sign(&s->auth, s->ch_state, s->buf, (size_t)len, armctl_auth_now_us()) == ARMCTL_OK)
         lcm_publish(s->lc, s->ch_state, s->buf, (unsigned)len);
 }
 
@@ -554,7 +560,9 @@ static void on_hand(const lcm_recv_buf_t *rb, const char *ch, void *user)
     (void)ch;
     for (int i = 0; i < ARMSIM_HMAX; i++)
         lim[i] = i < s->p.nh ? s->p.hlimited[i] : 0;
-    if (s->p.nh == 0 || armctl_msg_decode_hand(rb->data, rb->data_size, &h, NULL) != ARMCTL_OK ||
+    if (s->p.nh == 0 ||
+        armctl_auth_verify(&s->auth, ch, rb->data, rb->data_size, armctl_auth_now_us(), NULL) != ARMCTL_OK ||
+        armctl_msg_decode_hand(rb->data, rb->data_size, &h, NULL) != ARMCTL_OK ||
         armctl_msg_check_hand(&h, s->p.nh, lim, s->p.hmin, s->p.hmax, NULL) != ARMCTL_OK ||
         !client_order_ok(&s->hand_seq, h.seq)) {
         s->aux_rejected++;
@@ -568,8 +576,8 @@ static void on_sim(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     sim *s = user;
     armlcm_sim_command_t c;
-    (void)ch;
-    if (armctl_msg_decode_sim_command(rb->data, rb->data_size, &c, NULL) != ARMCTL_OK ||
+    if (armctl_auth_verify(&s->auth, ch, rb->data, rb->data_size, armctl_auth_now_us(), NULL) != ARMCTL_OK ||
+        armctl_msg_decode_sim_command(rb->data, rb->data_size, &c, NULL) != ARMCTL_OK ||
         armctl_msg_check_sim_command(&c, s->p.m->nbody, NULL) != ARMCTL_OK ||
         !client_order_ok(&s->sim_seq, c.seq)) {
         s->aux_rejected++;
@@ -769,6 +777,11 @@ int main(int argc, char **argv)
 
     if (rc)
         return rc == 1 ? 0 : 2;
+    armctl_auth_off(&s.auth);
+    if (s.opt.key && armctl_auth_load_key(&s.auth, s.opt.key, err, sizeof err)) {
+        fprintf(stderr, "armsim: --key: %s\n", err);
+        return 2;
+    }
     {
         const char *a = s.opt.arm;
         int conv = strstr(a, ".urdf") || strstr(a, ".toml");
@@ -820,6 +833,8 @@ int main(int argc, char **argv)
         s.period_us = 1;
     s.watchdog_us = (int64_t)llround(s.opt.watchdog_ms * 1000.0);
     armsim_cmd_init(&s.gate, s.p.n, s.watchdog_us);
+    if (s.auth.on)
+        armsim_cmd_auth(&s.gate, &s.auth, s.ch_command);
     s.seq = -1;
     s.awaited = -1;
     s.hand_seq = s.sim_seq = -1;

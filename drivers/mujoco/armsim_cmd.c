@@ -12,6 +12,12 @@ void armsim_cmd_init(armsim_cmd_gate *g, int ndof, int64_t watchdog_us)
     g->newest.state_seq = -1;
 }
 
+void armsim_cmd_auth(armsim_cmd_gate *g, armctl_auth *auth, const char *channel)
+{
+    g->auth = auth;
+    g->channel = channel;
+}
+
 static int reject(armsim_cmd_gate *g, int reason)
 {
     g->rejected[reason]++;
@@ -24,6 +30,8 @@ int armsim_cmd_offer(armsim_cmd_gate *g, const void *buf, size_t len, int64_t no
 {
     armlcm_command_t c;
     int reason = 0;
+    if (g->auth && armctl_auth_verify(g->auth, g->channel, buf, len, armctl_auth_now_us(), &reason))
+        return reject(g, reason);
     if (armctl_msg_decode_command(buf, len, &c, &reason) != ARMCTL_OK)
         return reject(g, reason);
     if (armctl_msg_check_command(&c, g->ndof, &reason) != ARMCTL_OK)
@@ -61,5 +69,6 @@ void armsim_cmd_status(const armsim_cmd_gate *g, int64_t now_us, armlcm_driver_s
     m->rejected_stale = g->rejected[ARMCTL_MSG_STALE];
     m->rejected_invalid = g->rejected[ARMCTL_MSG_INVALID];
     m->rejected_order = g->rejected[ARMCTL_MSG_ORDER];
+    m->rejected_auth = g->rejected[ARMCTL_MSG_AUTH];
     m->last_reject_reason = (int8_t)g->last_reason;
 }

@@ -2,7 +2,11 @@
  * "Sequence numbers" and "Lockstep"), as a small state machine with
  * counters, separate from LCM and MuJoCo so any driver can reuse the rules.
  *
- * A raw COMMAND buffer is decoded and checked (msg_decode / msg_check with
+ * With a key (armsim_cmd_auth), a raw COMMAND buffer is first authenticated
+ * (msg_auth.h: MAC over the channel and buffer, counter window and replay)
+ * and dropped as REASON_AUTH if it fails; an unauthenticated COMMAND then
+ * never refreshes the watchdog, so a driver that hears only those takes its
+ * safe action. A raw COMMAND buffer is decoded and checked (msg_decode / msg_check with
  * the arm's ndof), then ordered against the newest applied one:
  *   seq above the newest applied                 -> accepted
  *   same seq and state_seq as the newest applied -> duplicate (ignored, counted)
@@ -17,6 +21,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "msg_auth.h"
 #include "msg_check.h"
 
 enum armsim_cmd_verdict {
@@ -34,9 +39,15 @@ typedef struct armsim_cmd_gate {
     int64_t applied, duplicates;
     int64_t rejected[ARMCTL_MSG_NREASONS];  /* per reason; [0] unused */
     int last_reason;
+    armctl_auth *auth;                /* NULL: no authentication */
+    const char *channel;              /* the COMMAND channel (the MAC covers it) */
 } armsim_cmd_gate;
 
 void armsim_cmd_init(armsim_cmd_gate *g, int ndof, int64_t watchdog_us);
+
+/* Authenticate every COMMAND offered from now on with auth (caller-owned,
+ * outlives the gate) as received on channel (caller-owned string). */
+void armsim_cmd_auth(armsim_cmd_gate *g, armctl_auth *auth, const char *channel);
 
 /* Offer one raw buffer received at wall time now_us. awaited_state_seq >= 0
  * (lockstep: the seq of the STATE being waited on) or -1 (realtime: any state).
