@@ -59,3 +59,9 @@ TEST_OBJS_test_closedloop2   += $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DI
 TEST_CFLAGS_test_closedloop2 += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2 -DMODELS_DIR='"$(CURDIR)/sim/models"'
 TEST_LIBS_test_closedloop2   += $(MUJOCO_LIBS)
 $(BIN)/test_closedloop2: tests/unit/test_closedloop.c
+
+# test_msg_auth: message authentication (core/daemon/msg_auth), with libsodium
+# linked statically so the malloc counter (--wrap) sees its calls too.
+TEST_OBJS_test_msg_auth   += $(ARMCTL_MSG_OBJS) $(ALLOC_COUNT_OBJ) $(LIBARMLCM)
+TEST_CFLAGS_test_msg_auth += $(ARMCTL_MSG_CFLAGS)
+TEST_LIBS_test_msg_auth   += $(shell pkg-config --variable=libdir libsodium)/libsodium.a $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)

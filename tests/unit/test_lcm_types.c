@@ -1083,7 +1083,7 @@ static void test_reason_names(void **state)
 {
     (void)state;
     /* the reasons are status_t's REASON_* numbers, in order, and all named */
-    assert_int_equal(ARMCTL_MSG_NREASONS, ARMLCM_STATUS_T_REASON_ORDER + 1);
+    assert_int_equal(ARMCTL_MSG_NREASONS, ARMLCM_STATUS_T_REASON_AUTH + 1);
     for (int r = 0; r < ARMCTL_MSG_NREASONS; r++)
         assert_string_not_equal(armctl_msg_reason_name(r), "unknown");
     assert_string_equal(armctl_msg_reason_name(ARMCTL_MSG_JOINT_COUNT), "joint_count");

@@ -22,6 +22,12 @@ arguments before anything is sent. Nothing here computes control or path
 maths: a PATH is checked by planning it once with the C planner
 (armctl.path_planners) and then planned again, and followed, by the daemon.
 
+With a key (``Client(prefix, key="/path/key")``, or an ``armctl.auth.Auth``)
+every message sent is signed and every STATE and STATUS received is
+verified (armctl.auth; lcmtypes/README.md "Authentication"): unauthenticated
+ones are dropped and counted in ``Client.auth.counts``. INFO and DRIVER carry
+no MAC and are read as they come.
+
 LCM is read by one background thread that keeps the newest STATE, DRIVER and
 INFO as raw bytes (decoded on request; a lockstep simulator publishes STATE
 thousands of times a second) and every STATUS, decoded, for the waits.
@@ -34,6 +40,7 @@ import time
 
 import numpy as np
 
+from . import auth as _auth
 from . import msgs
 
 __all__ = ["Client", "State", "FaultError", "RejectedError", "SupersededError", "Mode", "Fault",
@@ -184,13 +191,16 @@ def _positive(x, name, allow_zero=False):
 class Client:
     """One client of the daemon running under `prefix` (channel names are
     upper-cased, as msgs.channel makes them). url: an LCM provider URL
-    (default: $LCM_DEFAULT_URL, else LCM's default)."""
+    (default: $LCM_DEFAULT_URL, else LCM's default). key: None (no
+    authentication), a key file path, or an armctl.auth.Auth; raises
+    armctl.auth.KeyFileError for an unusable key file."""
 
-    def __init__(self, prefix, url=None, lc=None):
+    def __init__(self, prefix, url=None, lc=None, key=None):
         import lcm   # imported here so armctl imports without the lcm wheel
         if not isinstance(prefix, str) or not prefix:
             raise ValueError(f"prefix: a non-empty channel prefix such as 'UR5', got {prefix!r}")
         self.prefix = prefix.upper()
+        self.auth = key if key is None or isinstance(key, _auth.Auth) else _auth.Auth.from_file(key)
         self._lc = lc or (lcm.LCM(url) if url else lcm.LCM())
         self._cv = threading.Condition()
         self._raw = {}                  # kind -> (count, wall s, bytes)
@@ -224,12 +234,16 @@ class Client:
 
     def _on_raw(self, channel, data):
         kind = channel[len(self.prefix) + 1:]
+        if kind == "STATE" and self.auth is not None and not self.auth.accept(channel, data):
+            return
         with self._cv:
             self._count[kind] += 1
             self._raw[kind] = (self._count[kind], time.monotonic(), data)
             self._cv.notify_all()
 
     def _on_status(self, channel, data):
+        if self.auth is not None and not self.auth.accept(channel, data):
+            return
         try:
             s = msgs.decode(S, data)
         except msgs.DecodeError:
@@ -358,7 +372,8 @@ class Client:
         chan = Channel[kind]
         m.seq = self._next_seq(kind)
         m.utime = time.clock_gettime_ns(time.CLOCK_REALTIME) // 1000
-        self._lc.publish(self._ch(kind), m.encode())
+        ch = self._ch(kind)
+        self._lc.publish(ch, _auth.sign(self.auth, ch, m.encode()))
         end = time.monotonic() + timeout
         seen = idx0
         with self._cv:

@@ -46,11 +46,13 @@ def add_bus_args(p):
     p.add_argument("arm", metavar="ARM", help="arm name (ur5, jaco2, ...): the channel prefix in capitals")
     p.add_argument("--prefix", help="channel prefix (default: ARM in capitals)")
     p.add_argument("--lcm-url", help="LCM provider URL (default: $LCM_DEFAULT_URL, else LCM's default)")
+    p.add_argument("--key", metavar="FILE", help="authenticate: sign what is sent, drop unauthenticated "
+                   "STATUS/STATE (32 raw key bytes, mode 600; lcmtypes/README.md \"Authentication\")")
 
 
 def make_client(args):
     from ..client import Client
-    return Client(args.prefix or args.arm, url=args.lcm_url)
+    return Client(args.prefix or args.arm, url=args.lcm_url, key=args.key)
 
 
 def build_parser():

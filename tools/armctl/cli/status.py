@@ -26,7 +26,7 @@ DMODES = _names(D, "MODE_")
 CAUSES = _names(D, "CAUSE_")
 CLOCKS = _names(D, "CLOCK_")
 STALE_S = 1.0   # a STATUS / DRIVER older than this is shown as missing (both come at 10 Hz)
-REJ = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
+REJ = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order", "auth")
 
 
 def _seq(v):
@@ -103,7 +103,7 @@ def plain(prefix, s, d):
 def run(args):
     from ..client import Client
     tty = sys.stdout.isatty() and not args.plain
-    c = Client(args.prefix or args.arm, url=args.lcm_url)
+    c = Client(args.prefix or args.arm, url=args.lcm_url, key=args.key)
     s = d = None
     n = 0
     try:
