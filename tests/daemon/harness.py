@@ -16,6 +16,7 @@ import lcm
 import numpy as np
 
 from armctl import arms, msgs
+from armctl import auth as A
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
@@ -68,9 +69,13 @@ def armctld(procs, arm, prefix, clock, extra=(), env=None):
 
 class Bus:
     """The client's view of one prefix: newest STATUS / INFO / STATE / DRIVER,
-    the COMMANDs seen, and senders that follow the client seq rule."""
+    the COMMANDs seen, and senders that follow the client seq rule. With
+    auth (an armctl.auth.Auth) send() signs; raw() never does. The newest raw
+    bytes of each kind received are in .last_raw, everything sent in .sent."""
 
-    def __init__(self, prefix, lc=None, keep_commands=True):
+    def __init__(self, prefix, lc=None, keep_commands=True, auth=None):
+        self.auth = auth
+        self.last_raw, self.sent = {}, []
         self.lc = lc or lcm.LCM()
         self.p = prefix
         self.statuses, self.infos, self.drivers = [], [], []
@@ -82,7 +87,13 @@ class Bus:
         self.bad = []
         for kind, fn in (("STATUS", self._status), ("STATE", self._state), ("COMMAND", self._command),
                          ("DRIVER", self._driver), ("INFO", self._info)):
-            self.lc.subscribe(f"{prefix}_{kind}", fn)
+            self.lc.subscribe(f"{prefix}_{kind}", self._keep(kind, fn))
+
+    def _keep(self, kind, fn):
+        def h(ch, data):
+            self.last_raw[kind] = data
+            fn(ch, data)
+        return h
 
     def _status(self, ch, data):
         try:
@@ -132,7 +143,10 @@ class Bus:
     def send(self, kind, m):
         if m.seq == 0:
             m.seq = self.next_seq(kind)
-        self.lc.publish(f"{self.p}_{kind}", m.encode())
+        ch = f"{self.p}_{kind}"
+        data = A.sign(self.auth, ch, m.encode())
+        self.lc.publish(ch, data)
+        self.sent.append((kind, data))
         return m
 
     def raw(self, kind, data):

@@ -836,17 +836,24 @@ def twoarms():
         procs.close()
 
 
-def alloc(clock):
-    """The tick thread allocates nothing after start-up (LD_PRELOAD counter), in either clock."""
+def alloc(clock, auth=""):
+    """The tick thread allocates nothing after start-up (LD_PRELOAD counter), in either clock;
+    `alloc CLOCK auth`: with every process authenticating (--key; tests/daemon/test_auth.py)."""
     arm = H.arms.load("ur5")
     procs = H.Procs()
     P = "ALC"
     out = tempfile.mktemp(prefix="tick-alloc-")
     so = str(H.BUILD / "tests" / "daemon" / "libtick_alloc.so")
+    key = []
+    if auth:
+        kdir = tempfile.mkdtemp(prefix="alloc-key-")
+        H.A.keygen(os.path.join(kdir, "key"))
+        key = ["--key", os.path.join(kdir, "key")]
+        FIG["auth"] = True
     try:
-        d = H.armctld(procs, "ur5", P, clock, ["--obstacle-gain", "1"], env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out,
-                                                          "TICK_ALLOC_SKIP": "50"})
-        bus = H.Bus(P, keep_commands=False)
+        d = H.armctld(procs, "ur5", P, clock, ["--obstacle-gain", "1"] + key,
+                      env={"LD_PRELOAD": so, "TICK_ALLOC_OUT": out, "TICK_ALLOC_SKIP": "50"})
+        bus = H.Bus(P, keep_commands=False, auth=H.A.Auth.from_file(key[1]) if key else None)
         bus.pump(10, lambda: bus.status() is not None)
 
         def every_channel(goal, ctl_seq_ops):
@@ -871,7 +878,7 @@ def alloc(clock):
         # window should not depend on which thread sees a name first)
         every_channel([0.3, 0.0, 0.5], [(msgs.control_t.OP_RESET_INTEGRATOR, 0)])
         bus.pump(0.3)
-        H.armsim(procs, "ur5", P, clock)
+        H.armsim(procs, "ur5", P, clock, key)
         bus.wait_status(lambda s: s.state_seq > 200, 20)
         x0, _ = H.ee_pose(arm, bus.state.q)
         # the counted window: every kind of input, planning, a switch and back, stop/resume
@@ -909,12 +916,17 @@ def alloc(clock):
         FIG["clock"] = clock
         check("alloc_window_zero", fields and int(fields["window_allocs"]) == 0, text)
         check("alloc_interposer_counts", fields and int(fields["main_allocs"]) > 0, text)
-        check("alloc_run_did_work", st.ticks > 1000 and st.rejected_size >= 2 and st.error_pos < 1e-3,
-              (st.ticks, st.rejected_size, st.error_pos, st.mode, st.controller, st.target_seq, st.fault))
+        junk = st.rejected_auth if auth else st.rejected_size   # with a key junk fails its MAC first
+        check("alloc_run_did_work", st.ticks > 1000 and junk >= 2 and st.error_pos < 1e-3 and
+              (not auth or (st.rejected_auth == junk and st.rejected_size == 0)),
+              (st.ticks, st.rejected_size, st.rejected_auth, st.error_pos, st.mode, st.controller,
+               st.target_seq, st.fault))
     finally:
         procs.close()
         if os.path.exists(out):
             os.unlink(out)
+        if key:
+            shutil.rmtree(os.path.dirname(key[1]), ignore_errors=True)
 
 
 

@@ -160,8 +160,8 @@ def test_shared_constants():
     assert [s.MODE_IDLE, s.MODE_RUNNING, s.MODE_HOLD, s.MODE_STOPPED] == [0, 1, 2, 3]
     reasons = [s.REASON_NONE, s.REASON_SIZE, s.REASON_FINGERPRINT, s.REASON_JOINT_COUNT,
                s.REASON_NONFINITE, s.REASON_RANGE, s.REASON_STALE, s.REASON_INVALID,
-               s.REASON_ORDER]
-    assert reasons == list(range(9))
+               s.REASON_ORDER, s.REASON_AUTH]
+    assert reasons == list(range(10))
     # one rejected_* counter per reason (except NONE)
     counters = [f for f in s.__slots__ if f.startswith("rejected_")]
     assert len(counters) == len(reasons) - 1
