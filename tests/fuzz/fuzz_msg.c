@@ -8,7 +8,11 @@
  *   - a failed decode or check always names a reason, a passed one never;
  *   - the check is deterministic and depends only on the message (run twice);
  *   - an accepted message with a joint count is accepted again with that
- *     count as the arm's ndof, and its joint values are finite. */
+ *     count as the arm's ndof, and its joint values are finite;
+ *   - authenticated types (msg_auth.h; all but driver_status): the raw input
+ *     never authenticates under a key (it carries no valid MAC), a failed
+ *     verify always names REASON_AUTH, and a decoded input signed with the
+ *     key verifies exactly once (then it is a replay). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +20,7 @@
 #include <math.h>
 
 #include "msg_decode.h"
+#include "msg_auth.h"
 #include "msg_check.h"
 
 #define CAT_(a, b) a##b
@@ -101,6 +106,37 @@ static void check_accepted(const MSG_T *m)
 #endif
 }
 
+/* A keyed receiver's first step on the raw input, then a signed copy. */
+static void check_auth(const uint8_t *data, size_t size, unsigned char *copy, int decoded)
+{
+#if FUZZ_ID != FUZZ_DRIVER_STATUS
+    static armctl_auth tx, rx;       /* static: the fuzzer's one sender and receiver */
+    static int ready;
+    int reason = -1;
+    if (!ready) {
+        static const unsigned char key[ARMCTL_AUTH_KEYBYTES] = { 1, 2, 3 };
+        if (armctl_auth_init(&tx, key, 0) || armctl_auth_init(&rx, key, 0))
+            die("libsodium did not initialise");
+        ready = 1;
+    }
+    if (armctl_auth_verify(&rx, "FUZZ_CH", data, size, armctl_auth_now_us(), &reason) == ARMCTL_OK)
+        die("a fuzzed buffer of %zu bytes authenticated", size);
+    if (reason != ARMCTL_MSG_AUTH)
+        die("verify failed with reason %d", reason);
+    if (!decoded)
+        return;
+    memcpy(copy, data, size);
+    if (armctl_auth_sign(&tx, "FUZZ_CH", copy, size, armctl_auth_now_us()) != ARMCTL_OK)
+        die("a decoded message of %zu bytes could not be signed", size);
+    if (armctl_auth_verify(&rx, "FUZZ_CH", copy, size, armctl_auth_now_us(), &reason) != ARMCTL_OK)
+        die("a signed message did not verify");
+    if (armctl_auth_verify(&rx, "FUZZ_CH", copy, size, armctl_auth_now_us(), &reason) == ARMCTL_OK)
+        die("a replayed message verified");
+#else
+    (void)data; (void)size; (void)copy; (void)decoded;   /* DRIVER carries no MAC */
+#endif
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static MSG_T m;                  /* static: some types are several kB */
@@ -108,6 +144,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int reason = -1;
     memset(&m, 0, sizeof m);
     int rc = MSG_DECODE(data, size, &m, &reason);
+    check_auth(data, size, again, rc == ARMCTL_OK && size <= sizeof again);
     if (rc != ARMCTL_OK) {
         if (rc != ARMCTL_EDECODE || (reason != ARMCTL_MSG_SIZE && reason != ARMCTL_MSG_FINGERPRINT))
             die("decode failed with status %d, reason %d", rc, reason);

@@ -6,7 +6,12 @@
  *       answers it received, through armctld (lockstep, ur5, OSC running a
  *       target), vs= lcm_udpm_state_command_rtt measured in the same run the
  *       way bench_lcm does (a bare pong process): added_us = the difference
- *       of the medians (target <= 10 us).
+ *       of the medians (target <= 10 us). Then the same through an armctld
+ *       with --key (auth=1): daemon_state_to_command_udpm_auth vs= the
+ *       line without (auth=0) of the same run; its added_us is the whole
+ *       cost of authentication on the loop: this end signs each STATE and
+ *       verifies each COMMAND, armctld verifies the STATE and signs the
+ *       COMMAND (4 HMAC-SHA512-256 of ~0.4 kB per round trip).
  *   bench_daemon rtf ARMCTLD ARMSIM SECONDS
  *       lockstep_rtf_ur5: armsim and armctld in lockstep reaching a target;
  *       rtf = simulated seconds per wall second (target >= 20); median and
@@ -26,8 +31,10 @@
 #include <unistd.h>
 
 #include <lcm/lcm.h>
+#include <sodium.h>
 
 #include "bench_timing.h"
+#include "msg_auth.h"
 #include "msg_check.h"
 #include "msg_decode.h"
 
@@ -42,6 +49,7 @@ typedef struct wire {
     int64_t pong_count;
     double *arrivals;          /* rtf: wall time of each STATE (capacity cap) */
     int n_arrivals, cap;
+    armctl_auth auth;          /* rtt auth=1: sign STATEs, verify COMMANDs (off: no-ops) */
 } wire;
 
 static void sleep_s(double s)
@@ -74,8 +82,8 @@ static void on_command(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     wire *w = u;
     armlcm_command_t c;
-    (void)ch;
-    if (armctl_msg_decode_command(rb->data, rb->data_size, &c, NULL) == ARMCTL_OK) {
+    if (armctl_auth_verify(&w->auth, ch, rb->data, rb->data_size, armctl_auth_now_us(), NULL) == ARMCTL_OK &&
+        armctl_msg_decode_command(rb->data, rb->data_size, &c, NULL) == ARMCTL_OK) {
         w->answered = c.state_seq;
         w->cmd_count++;
     }
@@ -130,6 +138,7 @@ static void publish_target(wire *w, const char *ch, const double pos[3])
     t.ref_frame = ARMLCM_TARGET_T_FRAME_EE;
     t.quat[0] = 1;
     len = armlcm_target_t_encode(w->out, 0, (int)sizeof w->out, &t);
+    armctl_auth_sign(&w->auth, ch, w->out, (size_t)len, armctl_auth_now_us());
     lcm_publish(w->lc, ch, w->out, (unsigned)len);
 }
 
@@ -150,6 +159,7 @@ static int round_trips(wire *w, const char *state_ch, int n, double *rtt, const 
         len = armlcm_state_t_encode(w->out, 0, (int)sizeof w->out, &s);
         w->answered = -2;
         t0 = bench_now_us();
+        armctl_auth_sign(&w->auth, state_ch, w->out, (size_t)len, armctl_auth_now_us());
         lcm_publish(w->lc, state_ch, w->out, (unsigned)len);
         while (w->answered != i)
             if (lcm_handle_timeout(w->lc, 200) <= 0)
@@ -160,14 +170,57 @@ static int round_trips(wire *w, const char *state_ch, int n, double *rtt, const 
     return got;
 }
 
-static int bench_rtt(const char *armctld, int n)
+/* n round trips through an armctld on prefix P (lockstep, OSC running a
+ * target), with --key key when key is not NULL; returns the count in rtt. */
+static int through_daemon(wire *w, const char *armctld, const char *P, const char *key, int n, double *rtt)
 {
     static const double q_rest[6] = {0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966,
                                      -1.5707963267948966, 0};
     static const double goal[3] = {-0.39, -0.31, 0.23};
-    double *rtt = malloc(sizeof(double) * (size_t)n), med, p99, bmed, bp99;
+    char ch_state[64], ch_target[64], ch_command[64];
+    pid_t d;
+    int got;
+    snprintf(ch_state, sizeof ch_state, "%s_STATE", P);
+    snprintf(ch_target, sizeof ch_target, "%s_TARGET", P);
+    snprintf(ch_command, sizeof ch_command, "%s_COMMAND", P);
+    lcm_subscribe(w->lc, ch_command, on_command, w);
+    {
+        char *argv[] = {(char *)armctld, "--arm", "ur5", "--prefix", (char *)P, "--clock", "lockstep", "--quiet",
+                        "--stale-ms", "5000", key ? "--key" : NULL, (char *)key, NULL};
+        d = spawn(argv);
+    }
+    sleep_s(0.5);
+    publish_target(w, ch_target, goal);
+    sleep_s(0.1);
+    got = round_trips(w, ch_state, n, rtt, q_rest);
+    stop(d);
+    return got;
+}
+
+/* A fresh random key in a mode-600 temporary file (path written to path[]). */
+static int make_key(char path[], armctl_auth *a)
+{
+    unsigned char k[ARMCTL_AUTH_KEYBYTES];
+    char err[512];
+    int fd = mkstemp(path), ok;
+    if (fd < 0 || armctl_auth_init(a, (const unsigned char[ARMCTL_AUTH_KEYBYTES]){0}, 0))
+        return -1;
+    randombytes_buf(k, sizeof k);
+    ok = write(fd, k, sizeof k) == (ssize_t)sizeof k;
+    close(fd);
+    if (!ok || armctl_auth_load_key(a, path, err, sizeof err)) {
+        fprintf(stderr, "bench_daemon: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+static int bench_rtt(const char *armctld, int n)
+{
+    double *rtt = malloc(sizeof(double) * (size_t)n), med, p99, bmed, bp99, amed, ap99;
+    char key[] = "/tmp/bench-daemon-key-XXXXXX";
     wire w;
-    pid_t pong, d;
+    pid_t pong;
     int got;
     memset(&w, 0, sizeof w);
     /* baseline: the bare pong */
@@ -190,7 +243,6 @@ static int bench_rtt(const char *armctld, int n)
         return 1;
     }
     lcm_subscribe(w.lc, "BASE_COMMAND", on_command, &w);
-    lcm_subscribe(w.lc, "BD_COMMAND", on_command, &w);
     sleep_s(0.2);
     got = round_trips(&w, "BASE_STATE", n, rtt, NULL);
     {
@@ -209,24 +261,50 @@ static int bench_rtt(const char *armctld, int n)
     }
     bench_stats(rtt, got, &bmed, &bp99);
     printf("bench: lcm_udpm_state_command_rtt median_us=%.1f p99_us=%.1f (bench_daemon's baseline)\n", bmed, bp99);
-    /* through armctld, OSC running */
-    {
-        char *argv[] = {(char *)armctld, "--arm", "ur5", "--prefix", "BD", "--clock", "lockstep", "--quiet",
-                        "--stale-ms", "5000", NULL};
-        d = spawn(argv);
-    }
-    sleep_s(0.5);
-    publish_target(&w, "BD_TARGET", goal);
-    sleep_s(0.1);
-    got = round_trips(&w, "BD_STATE", n, rtt, q_rest);
-    stop(d);
+    /* through armctld, OSC running: without authentication, then with */
+    got = through_daemon(&w, armctld, "BD", NULL, n, rtt);
     if (got < 10) {
         fprintf(stderr, "bench_daemon: armctld: only %d round trips\n", got);
         return 1;
     }
     bench_stats(rtt, got, &med, &p99);
     printf("bench: daemon_state_to_command_udpm median_us=%.1f p99_us=%.1f vs=lcm_udpm_state_command_rtt "
-           "ratio=%.2f added_us=%.1f target_added_us=10 n=%d\n", med, p99, bmed / med, med - bmed, got);
+           "ratio=%.2f added_us=%.1f target_added_us=10 auth=0 n=%d\n", med, p99, bmed / med, med - bmed, got);
+    if (make_key(key, &w.auth)) {
+        fprintf(stderr, "bench_daemon: cannot make a key file\n");
+        return 1;
+    }
+    {
+        /* the primitive alone: verify one signed STATE (what armctld adds per tick) */
+        armctl_auth rx = w.auth;
+        armlcm_state_t s;
+        int len, k = n < 1000 ? 1000 : n;
+        double *v = malloc(sizeof(double) * (size_t)k), vmed, vp99;
+        memset(&s, 0, sizeof s);
+        s.n = 6;
+        len = armlcm_state_t_encode(w.out, 0, (int)sizeof w.out, &s);
+        for (int i = 0; i < k; i++) {
+            double t0;
+            int64_t now = armctl_auth_now_us();
+            armctl_auth_sign(&w.auth, "BDA_STATE", w.out, (size_t)len, now);
+            t0 = bench_now_us();
+            if (armctl_auth_verify(&rx, "BDA_STATE", w.out, (size_t)len, now, NULL) != ARMCTL_OK)
+                return 1;
+            v[i] = bench_now_us() - t0;
+        }
+        bench_stats(v, k, &vmed, &vp99);
+        printf("bench: auth_verify_state median_us=%.2f p99_us=%.2f bytes=%d n=%d\n", vmed, vp99, len, k);
+        free(v);
+    }
+    got = through_daemon(&w, armctld, "BDA", key, n, rtt);
+    unlink(key);
+    if (got < 10) {
+        fprintf(stderr, "bench_daemon: armctld --key: only %d round trips\n", got);
+        return 1;
+    }
+    bench_stats(rtt, got, &amed, &ap99);
+    printf("bench: daemon_state_to_command_udpm_auth median_us=%.1f p99_us=%.1f vs=daemon_state_to_command_udpm "
+           "ratio=%.2f added_us=%.1f auth=1 n=%d\n", amed, ap99, med / amed, amed - med, got);
     free(rtt);
     lcm_destroy(w.lc);
     return 0;

@@ -93,6 +93,8 @@ BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
 
 # ---- armctld (issue 13; bench_daemon.c, inside tests/netns-run) -------------
 #   daemon_state_to_command_udpm (vs lcm_udpm_state_command_rtt of the same run),
+#   auth_verify_state and daemon_state_to_command_udpm_auth (armctld --key, vs the
+#   line without of the same run; issue 21),
 #   lockstep_rtf_ur5 (armsim + armctld), daemon_jitter_1khz (10 s realtime)
 BENCH_DAEMON_BIN := $(BIN)/bench_daemon
 $(BENCH_DAEMON_BIN): tools/bench/bench_daemon.c $(BENCH_HDRS) $(wildcard core/daemon/*.h) $$(ARMCTL_MSG_OBJS) $$(LIBARMLCM) $(BUILD)/libarmctl.a
