@@ -6,7 +6,10 @@ inject faults, check the expectations, and write a report per scenario:
     tests/netns-run .venv/bin/python tests/hil/hil.py [--out DIR] [--set G.KEY=VALUE ...] SCENARIO...
 
 A scenario file (README.md, "Hardware in the loop", has an example):
-  [scenario]  name, about, duration (s), plant = jaco2 | armsim, arm
+  [scenario]  name, about, duration (s), plant = jaco2 | armsim, arm,
+              auth = 1: every process with one new key (armctld through its
+              config file's key=, the driver --key; the harness signs its own
+              targets; malformed / replay stay unauthenticated)
   [plant]     sim-faults (;-list of kinova_simd --fault specs), jaco2d-args,
               armsim-args (;-lists of extra arguments)
   [armctld]   written out verbatim as armctld's --config (its own group)
@@ -18,6 +21,7 @@ A scenario file (README.md, "Hardware in the loop", has an example):
                 start jaco2d|armctld           start it again
                 malformed N         N malformed COMMANDs (size, fingerprint, NaN, joint count)
                 replay              STATE replayed with an old seq
+                replay_raw          the newest STATE and COMMAND re-published byte for byte
                 clear_fault         CONTROL clear_fault
   [expect]    NAME = KIND ARGS (one per key; see EXPECTATIONS below)
 
@@ -81,8 +85,8 @@ class Recorder(H.Bus):
     """harness.Bus plus the whole history: STATE (t, seq, q), COMMAND (t, mode, tau),
     STATUS and DRIVER (already kept by Bus)."""
 
-    def __init__(self, prefix):
-        super().__init__(prefix, keep_commands=True)
+    def __init__(self, prefix, auth=None):
+        super().__init__(prefix, keep_commands=True, auth=auth)
         self.state_log = []
         self.lc.subscribe(f"{prefix}_STATE", self._state_hist)
 
@@ -126,6 +130,13 @@ class Run:
         self.conf = self.out / "armctld.conf"
         lines = ["[armctld]"] + [f"{k}={v}" for k, v in cp["armctld"].items()] if cp.has_section("armctld") \
             else ["[armctld]"]
+        self.key = None
+        if sc.get("auth", "0") == "1":   # lcmtypes/README.md "Authentication"
+            self.key = self.out / "key"
+            if self.key.exists():
+                self.key.unlink()
+            H.A.keygen(self.key)
+            lines.append(f"key={self.key}")
         self.conf.write_text("\n".join(lines) + "\n")
 
     # ---- processes
@@ -136,10 +147,14 @@ class Run:
         pl = self.cp["plant"] if self.cp.has_section("plant") else {}
         if self.plant == "jaco2":
             J.PREFIX = self.prefix
-            self.rig = J.Rig(faults=glist(pl.get("sim-faults", "")), jaco2d_args=glist(pl.get("jaco2d-args", "")))
+            self.rig = J.Rig(faults=glist(pl.get("sim-faults", "")),
+                             jaco2d_args=glist(pl.get("jaco2d-args", "")) + self.key_args())
         else:
             self.sim = H.armsim(self.procs, self.arm_name, self.prefix, "lockstep",
-                                glist(pl.get("armsim-args", "")))
+                                glist(pl.get("armsim-args", "")) + self.key_args())
+
+    def key_args(self):
+        return ["--key", str(self.key)] if self.key else []
 
     def t(self):
         return time.monotonic() - self.t0
@@ -185,6 +200,9 @@ class Run:
             self.malformed(bus, int(w[1]))
         elif what == "replay":
             self.replay(bus)
+        elif what == "replay_raw":
+            for kind in ("STATE", "COMMAND"):
+                bus.raw(kind, bus.last_raw[kind])
         elif what == "clear_fault":
             bus.send("CONTROL", H.control(msgs.control_t.OP_CLEAR_FAULT))
         else:
@@ -234,7 +252,7 @@ class Run:
         try:
             self.start_plant()
             self.start_daemon()
-            bus = Recorder(self.prefix)
+            bus = Recorder(self.prefix, H.A.Auth.from_file(self.key) if self.key else None)
             self.bus = bus
             ok = bus.wait_status(lambda st: st.state_seq >= 0, 25)
             if not ok:
@@ -429,9 +447,11 @@ def exp_counted(run, key="", at_least="1"):
     return v >= int(at_least), f"{key}={v}", f">= {at_least}"
 
 
-def exp_rejected(run, who="driver", at_least="1"):
-    """COMMANDs (driver) or STATEs (daemon) rejected, summed over reasons."""
-    reasons = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order")
+def exp_rejected(run, who="driver", at_least="1", reason=""):
+    """COMMANDs (driver) or STATEs (daemon) rejected, summed over reasons (or only REASON)."""
+    reasons = ("size", "fingerprint", "joint_count", "nonfinite", "range", "stale", "invalid", "order", "auth")
+    if reason:
+        reasons = (reason,)
     src = run.bus.drivers if who == "driver" else run.bus.statuses
     last = src[-1][1]
     tot = sum(getattr(last, "rejected_" + r) for r in reasons)

@@ -17,7 +17,8 @@ import sys
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 SC = REPO / "tests" / "hil" / "scenarios"
-HIL_QUICK = ["nominal-reach", "dead-bus", "malformed-commands", "fault-corrupted"]   # fault-corrupted: jaco2d's plausibility check (it found that defect)
+HIL_QUICK = ["nominal-reach", "dead-bus", "malformed-commands", "fault-corrupted",   # fault-corrupted: jaco2d's plausibility check (it found that defect)
+             "authenticated"]   # jaco2d and armctld (config-file key) with --key, issue 21
 
 
 def _hil(out, names, *sets):
