@@ -8,7 +8,7 @@
  *   skipped rather than run late in a burst.
  * lockstep: one COMMAND per STATE, computed on the state's utime (so control,
  *   paths and STATUS run on simulated time); a duplicate of the state just
- *   answered gets the very same bytes again. The wait for a state is a
+ *   answered gets the very same bytes again (re-signed with a key). The wait for a state is a
  *   select() bounded by one period of wall time, so the watchdog runs even
  *   when no state comes (a stalled simulator is a real fault).
  * The tick allocates nothing: every buffer lives in the armctld struct. */
