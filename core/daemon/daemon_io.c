@@ -473,6 +473,10 @@ void armctld_io_publish_info(armctld *d, int64_t now_us)
     a.gains.seq = d->gains_seq;
     a.obstacles = d->obstacles;
     a.obstacles.seq = d->obstacles_seq;
+    /* the nested copies are not messages: do not re-publish the MACs they arrived with */
+    a.gains.auth_sender = a.gains.auth_counter = a.obstacles.auth_sender = a.obstacles.auth_counter = 0;
+    memset(a.gains.mac, 0, sizeof a.gains.mac);
+    memset(a.obstacles.mac, 0, sizeof a.obstacles.mac);
     len = armlcm_arm_info_t_encode(d->info_buf, 0, (int)d->info_cap, &a);
     if (len > 0)
         lcm_publish(d->lc, d->ch_info, d->info_buf, (unsigned)len);

@@ -1,6 +1,7 @@
 /* msg_auth: message authentication (see msg_auth.h for the protocol).
  * The cryptography is libsodium's; this file only frames what is signed and
  * keeps the per-sender counters. */
+#include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -127,6 +128,7 @@ void armctl_auth_mac(const unsigned char key[], const char *channel, const void 
     static const unsigned char zeros[ARMCTL_AUTH_MACBYTES];   /* const: not mutable state */
     const unsigned char sep = 0;
     crypto_auth_hmacsha512256_state st;
+    assert(len >= ARMCTL_AUTH_MACBYTES);
     crypto_auth_hmacsha512256_init(&st, key, ARMCTL_AUTH_KEYBYTES);
     crypto_auth_hmacsha512256_update(&st, (const unsigned char *)channel, strlen(channel));
     crypto_auth_hmacsha512256_update(&st, &sep, 1);
@@ -138,11 +140,12 @@ void armctl_auth_mac(const unsigned char key[], const char *channel, const void 
 
 int armctl_auth_sign(armctl_auth *a, const char *channel, void *buf, size_t len, int64_t now_us)
 {
-    unsigned char *tail = (unsigned char *)buf + len - ARMCTL_AUTH_TAIL;
+    unsigned char *tail;
     if (!a->on)
         return ARMCTL_OK;
     if (len < MIN_LEN)
         return ARMCTL_ESIZE;
+    tail = (unsigned char *)buf + len - ARMCTL_AUTH_TAIL;
     a->counter = now_us > a->counter ? now_us : a->counter + 1;
     put_be64(tail, a->sender);
     put_be64(tail + 8, a->counter);
@@ -175,7 +178,7 @@ static int refuse(armctl_auth *a, int *reason)
 int armctl_auth_verify(armctl_auth *a, const char *channel, const void *buf, size_t len,
                        int64_t now_us, int *reason)
 {
-    const unsigned char *tail = (const unsigned char *)buf + len - ARMCTL_AUTH_TAIL;
+    const unsigned char *tail;
     unsigned char mac[ARMCTL_AUTH_MACBYTES];
     int64_t sender, counter;
     armctl_auth_seen *e;
@@ -185,6 +188,7 @@ int armctl_auth_verify(armctl_auth *a, const char *channel, const void *buf, siz
         return ARMCTL_OK;
     if (len < MIN_LEN)
         return refuse(a, reason);
+    tail = (const unsigned char *)buf + len - ARMCTL_AUTH_TAIL;
     armctl_auth_mac(a->key, channel, buf, len, mac);
     if (crypto_verify_32(mac, tail + 16) != 0)
         return refuse(a, reason);

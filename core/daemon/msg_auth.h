@@ -94,8 +94,8 @@ int armctl_auth_sign(armctl_auth *a, const char *channel, void *buf, size_t len,
 int armctl_auth_verify(armctl_auth *a, const char *channel, const void *buf, size_t len,
                        int64_t now_us, int *reason);
 
-/* The MAC of buf[0..len) on channel (the tail's mac bytes read as zero) into
- * mac[ARMCTL_AUTH_MACBYTES]; for tests and the known-answer vector. */
+/* The MAC of buf[0..len) (len >= ARMCTL_AUTH_MACBYTES, asserted) on channel,
+ * the last ARMCTL_AUTH_MACBYTES bytes read as zero, into mac[ARMCTL_AUTH_MACBYTES]. */
 void armctl_auth_mac(const unsigned char key[], const char *channel, const void *buf, size_t len,
                      unsigned char mac[]);
 
