@@ -2,7 +2,8 @@
  * boundaries: newest seq applied, exact duplicates ignored, older seq
  * rejected as order within the watchdog time and accepted as a new daemon
  * session after it, lockstep answers to another state stale, malformed
- * buffers counted by reason; allocation-free. */
+ * buffers counted by reason; with a key, unauthenticated and replayed
+ * COMMANDs rejected as auth before any other rule; allocation-free. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -85,11 +86,60 @@ static void test_lockstep_and_malformed(void **state)
         assert_int_equal(g.rejected[r], r == ARMCTL_MSG_RANGE || r == ARMCTL_MSG_ORDER ? 0 : 1);
 }
 
+static void test_authenticated(void **state)
+{
+    static const unsigned char key[ARMCTL_AUTH_KEYBYTES] = { 9, 8, 7 };
+    armsim_cmd_gate g;
+    armctl_auth daemon, rx, other;
+    armlcm_driver_status_t m;
+    unsigned char buf[1024], signed_buf[1024];
+    unsigned char key2[ARMCTL_AUTH_KEYBYTES] = { 1 };
+    int len;
+    const int T = ARMLCM_COMMAND_T_MODE_TORQUE;
+    (void)state;
+    armctl_auth_init(&daemon, key, 0);
+    armctl_auth_init(&rx, key, 0);
+    armctl_auth_init(&other, key2, 0);
+    armsim_cmd_init(&g, 6, 50000);
+    armsim_cmd_auth(&g, &rx, "A_COMMAND");
+    alloc_count_reset();
+    /* unauthenticated: rejected as auth, not applied, not a duplicate later */
+    assert_int_equal(OFFER(&g, 10, 100, T, 6, 1.0, 1000, -1), ARMSIM_CMD_REJECTED);
+    assert_int_equal(g.last_reason, ARMCTL_MSG_AUTH);
+    /* another key, another channel */
+    len = enc(buf, 11, 100, T, 6, 1.0);
+    armctl_auth_sign(&other, "A_COMMAND", buf, (size_t)len, armctl_auth_now_us());
+    assert_int_equal(armsim_cmd_offer(&g, buf, (size_t)len, 1000, -1), ARMSIM_CMD_REJECTED);
+    len = enc(buf, 12, 100, T, 6, 1.0);
+    armctl_auth_sign(&daemon, "B_COMMAND", buf, (size_t)len, armctl_auth_now_us());
+    assert_int_equal(armsim_cmd_offer(&g, buf, (size_t)len, 1000, -1), ARMSIM_CMD_REJECTED);
+    assert_int_equal(g.applied, 0);
+    /* signed by the daemon: applied; its byte-for-byte replay is auth, not a duplicate */
+    len = enc(signed_buf, 13, 100, T, 6, 2.0);
+    armctl_auth_sign(&daemon, "A_COMMAND", signed_buf, (size_t)len, armctl_auth_now_us());
+    assert_int_equal(armsim_cmd_offer(&g, signed_buf, (size_t)len, 2000, -1), ARMSIM_CMD_ACCEPTED);
+    assert_true(g.newest.tau[0] == 2.0 && g.newest_wall_us == 2000);
+    assert_int_equal(armsim_cmd_offer(&g, signed_buf, (size_t)len, 3000, -1), ARMSIM_CMD_REJECTED);
+    assert_int_equal(g.last_reason, ARMCTL_MSG_AUTH);
+    assert_int_equal(g.duplicates, 0);
+    /* the daemon's own lockstep re-answer (same seq, re-signed) is the duplicate */
+    armctl_auth_sign(&daemon, "A_COMMAND", signed_buf, (size_t)len, armctl_auth_now_us());
+    assert_int_equal(armsim_cmd_offer(&g, signed_buf, (size_t)len, 3000, -1), ARMSIM_CMD_DUPLICATE);
+    assert_true(g.newest_wall_us == 2000);   /* rejections and duplicates never feed the watchdog */
+    assert_int_equal(alloc_count(), 0);
+    memset(&m, 0, sizeof m);
+    armsim_cmd_status(&g, 4000, &m);
+    assert_int_equal(m.rejected_auth, 4);
+    assert_int_equal(m.commands_applied, 1);
+    assert_int_equal(m.rejected_size + m.rejected_fingerprint + m.rejected_order + m.rejected_stale, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sequence_rules),
         cmocka_unit_test(test_lockstep_and_malformed),
+        cmocka_unit_test(test_authenticated),
     };
     return cmocka_run_group_tests_name("armsim_cmd", tests, NULL, NULL);
 }
