@@ -17,7 +17,8 @@ without the key, in the same namespace:
     COMMANDs, which must leave it in its safe action (watchdog).
 Checked: nothing moved or changed (targets, seqs, gains, mode, EE pose) and
 every attempt is counted exactly (STATUS / DRIVER rejected_auth, no other
-reason). Then armctl.client.Client with the key, without it and with
+reason). The control experiment: a third pair (UC) without a key takes the
+same forged TARGET and CONTROL (STOP) as they are. Then armctl.client.Client with the key, without it and with
 another key, and the `armctl` CLI with --key and without.
 
 Prints one JSON line {"checks": [...], "figures": {...}} as scenarios.py
@@ -83,15 +84,18 @@ def attack():
     A.keygen(other_key)
     K = ["--key", key]
     D = K + ["--stale-ms", "500"]   # a loaded 2-CPU machine must not add stale HOLDs of its own
-    P, Q = "UA", "UB"
+    P, Q, U = "UA", "UB", "UC"
     try:
         H.armsim(procs, "ur5", P, "realtime", K)
         dP = H.armctld(procs, "ur5", P, "realtime", D)
         H.armsim(procs, "ur5", Q, "realtime", K)
         H.armctld(procs, "ur5", Q, "realtime", D)
+        H.armsim(procs, "ur5", U, "realtime")
+        H.armctld(procs, "ur5", U, "realtime", ["--stale-ms", "500"])   # no key: the control
         good = A.Auth.from_file(key)
         bus = H.Bus(P, auth=good, keep_commands=False)
         busq = H.Bus(Q, lc=bus.lc, auth=good, keep_commands=False)
+        busu = H.Bus(U, lc=bus.lc, keep_commands=False)
         evil = lcm.LCM()            # the attacker: its own LCM, no key
         wrong = A.Auth.from_file(other_key)
         if not bus.wait_status(lambda s: s.state_seq >= 0, 20) or \
@@ -212,6 +216,16 @@ def attack():
         check("other_prefix_untouched",
               (sq1.mode, sq1.target_seq, sq1.path_seq, sq1.gains_seq, sq1.control_seq) ==
               (S.MODE_IDLE, -1, -1, -1, -1) and sq1.state_seq > sq0.state_seq, sq1)
+
+        # ---- the control: the same forgeries work on the pair without a key
+        busu.wait_status(lambda s: s.state_seq >= 0, 5)
+        far.seq, stop.seq = seq + 200, seq + 201
+        evil.publish(f"{U}_TARGET", far.encode())
+        ok_t = busu.wait_status(lambda s: s.target_seq == far.seq and s.mode == S.MODE_RUNNING, 3)
+        evil.publish(f"{U}_CONTROL", stop.encode())
+        ok_c = busu.wait_status(lambda s: s.control_seq == stop.seq and s.mode == S.MODE_STOPPED, 3)
+        check("control_without_key_forgeries_work", ok_t and ok_c and busu.status().rejected_auth == 0,
+              (ok_t, ok_c, busu.status().mode, busu.status().target_seq))
 
         # ---- only unauthenticated COMMANDs reach the driver: its safe action
         procs.stop(dP, sig=signal.SIGKILL)   # no final HOLD from the daemon

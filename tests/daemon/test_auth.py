@@ -21,7 +21,7 @@ ATTACK = {"status_and_state_signed", "signed_target_reached", "legit_messages_ac
           "forged_state_never_used", "arm_not_moved", "gains_and_obstacles_unchanged",
           "driver_kept_applying_daemon", "other_prefix_untouched", "flood_counted", "flood_safe_action",
           "client_with_key", "client_without_key_rejected", "client_other_key_sees_no_status",
-          "cli_key", "cli_counted"}
+          "cli_key", "cli_counted", "control_without_key_forgeries_work"}
 ALLOC = {"alloc_report", "alloc_window_zero", "alloc_interposer_counts", "alloc_run_did_work"}
 
 
