@@ -22,7 +22,7 @@ same forged TARGET and CONTROL (STOP) as they are. Then armctl.client.Client wit
 another key, and the `armctl` CLI with --key and without.
 
 Prints one JSON line {"checks": [...], "figures": {...}} as scenarios.py
-does; tests/daemon/test_auth.py runs it and asserts the check names."""
+does; tests/daemon/test_auth_attack.py runs it and asserts the check names."""
 import json
 import os
 import shutil

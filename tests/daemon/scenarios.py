@@ -838,7 +838,7 @@ def twoarms():
 
 def alloc(clock, auth=""):
     """The tick thread allocates nothing after start-up (LD_PRELOAD counter), in either clock;
-    `alloc CLOCK auth`: with every process authenticating (--key; tests/daemon/test_auth.py)."""
+    `alloc CLOCK auth`: with every process authenticating (--key; tests/daemon/test_auth_attack.py)."""
     arm = H.arms.load("ur5")
     procs = H.Procs()
     P = "ALC"

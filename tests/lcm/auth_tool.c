@@ -1,6 +1,6 @@
 /* auth_tool: core/daemon/msg_auth from the command line, so Python tests can
  * check that C and armctl.auth (Python) interoperate both ways
- * (tests/python/test_auth.py). Test support only.
+ * (tests/python/test_auth_interop.py). Test support only.
  *
  *   auth_tool sign   KEYFILE CHANNEL SENDER NOW_US   stdin: buffer -> stdout: signed buffer
  *   auth_tool verify KEYFILE CHANNEL NOW_US          stdin: buffer -> exit 0 ok, 1 rejected

@@ -2,7 +2,7 @@
 #   lcm_fill.o  generic fill/compare of any armlcm type (C twin of lcmfill.py);
 #               tests/unit/test_lcm_types.c links it (see tests/unit/module.mk)
 #   lcm_peer    C side of the udpm round trip (tests/python/test_lcm_udpm.py)
-#   auth_tool   core/daemon/msg_auth on the command line (tests/python/test_auth.py)
+#   auth_tool   core/daemon/msg_auth on the command line (tests/python/test_auth_interop.py)
 # Exported: LCMFILL_OBJ, LCM_PEER, AUTH_TOOL.
 LCMFILL_OBJ := $(BUILD)/tests/lcm/lcm_fill.o
 LCM_PEER    := $(BIN)/lcm_peer

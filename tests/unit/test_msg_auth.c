@@ -2,7 +2,7 @@
  *
  * The MAC is checked against a known-answer vector computed independently
  * (Python's hmac with SHA-512 truncated to 32 bytes, which is what
- * HMAC-SHA512-256 is; tests/python/test_auth.py checks the same vector
+ * HMAC-SHA512-256 is; tests/python/test_auth_interop.py checks the same vector
  * through armctl.auth) and against libsodium's one-shot crypto_auth over the
  * concatenated bytes. Then: round trips on real encodings, every way to fail
  * (no MAC, forged, tampered, other channel, replay, window, full table),
