@@ -62,3 +62,9 @@ TEST_CFLAGS_test_avoid   += -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_
 TEST_OBJS_test_closedloop2   += $(CLOSEDLOOP_PLANT_OBJ) $(ARMS_DIR)/threejoint/libthreejoint.a $(ARMS_DIR)/ur5/libur5.a $(ARMS_DIR)/jaco2/libjaco2.a
 TEST_CFLAGS_test_closedloop2 += -Itests/unit -I$(ARMS_DIR)/threejoint -I$(ARMS_DIR)/ur5 -I$(ARMS_DIR)/jaco2
 TEST_LIBS_test_closedloop2   += $(MUJOCO_LIBS)
+
+# test_msg_auth: message authentication (core/daemon/msg_auth), with libsodium
+# linked statically so the malloc counter (--wrap) sees its calls too.
+TEST_OBJS_test_msg_auth   += $(ARMCTL_MSG_OBJS) $(ALLOC_COUNT_OBJ) $(LIBARMLCM)
+TEST_CFLAGS_test_msg_auth += $(ARMCTL_MSG_CFLAGS)
+TEST_LIBS_test_msg_auth   += $(shell pkg-config --variable=libdir libsodium)/libsodium.a $(ALLOC_COUNT_LDFLAGS) $(LCM_LIBS)
