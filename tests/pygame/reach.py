@@ -2,10 +2,11 @@
 (lockstep) + armctl.client; a task-space TARGET [x y] must be reached within
 1 mm. Run inside tests/netns-run; prints one JSON line and exits 0 iff reached.
 
-    reach.py ARM X Y [--viewer-click] [--snapshot PNG] [--timeout S]
+    reach.py ARM X Y [--viewer-click] [--snapshot PNG] [--timeout S] [--key FILE]
 
 --viewer-click: the target is not sent by this script but by the viewer, from a
-mouse click injected into pygame's event queue at the pixel of (X, Y)."""
+mouse click injected into pygame's event queue at the pixel of (X, Y).
+--key: every process authenticates (plant, viewer, armctld, this client)."""
 import argparse
 import json
 import os
@@ -31,6 +32,7 @@ def main():
     ap.add_argument("--viewer-click", action="store_true")
     ap.add_argument("--snapshot")
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--key")
     a = ap.parse_args()
     if not os.environ.get("LCM_DEFAULT_URL", "").startswith("udpm://"):
         sys.exit("reach.py: run inside tests/netns-run")
@@ -38,13 +40,15 @@ def main():
     arm = arms.load(a.arm)
     plant = [sys.executable, "-m", "armctl_pygame.main", "--plant", a.arm, "--prefix", prefix,
              "--clock", "lockstep", "--quiet"]
+    keyed = ["--key", a.key] if a.key else []
+    plant += keyed
     if a.viewer_click:
         plant += ["--view", "--click", f"{a.x},{a.y}"]
         if a.snapshot:
             plant += ["--snapshot", a.snapshot]
     procs = [subprocess.Popen(plant, stderr=subprocess.PIPE, text=True),
              subprocess.Popen([str(BUILD / "bin" / "armctld"), "--arm", a.arm, "--prefix", prefix,
-                               "--clock", "lockstep", "--quiet"], stderr=subprocess.PIPE, text=True)]
+                               "--clock", "lockstep", "--quiet"] + keyed, stderr=subprocess.PIPE, text=True)]
     out = {"reached": False}
     goal = np.array([a.x, a.y])
     # the TARGET on the wire (a click lands on a pixel: that point is the goal)
@@ -54,7 +58,7 @@ def main():
     sent = []
     wire.subscribe(f"{prefix}_TARGET", lambda ch, d: sent.append(msgs.decode(msgs.target_t, d)))
     try:
-        with client.Client(prefix) as c:
+        with client.Client(prefix, key=a.key) as c:
             c.state(timeout=10.0)
             if not a.viewer_click:
                 c.send_target([a.x, a.y, 0.0], ctrlr_dof="xy")

@@ -278,3 +278,29 @@ def test_viewer_replans_the_path_the_client_requested(kind):
 def msgs_roundtrip(r):
     from armctl import msgs
     return msgs.decode(msgs.path_request_t, r.encode())
+
+
+def keyfile(path):
+    """A fresh 32-byte key file, mode 600 (armctl.auth's keygen)."""
+    from armctl import auth
+    auth.keygen(str(path))
+    return path
+
+
+def test_keyed_plant_applies_only_signed_commands(tmp_path):
+    """With --key (issue 21) the plant's STATEs carry the key's MAC; unsigned, wrongly
+    signed and replayed COMMANDs are rejected and counted exactly (rejected_auth),
+    never applied; signed ones are (tests/pygame/auth.py says the phases)."""
+    p, out = netns(REPO / "tests" / "pygame" / "auth.py", keyfile(tmp_path / "key"), keyfile(tmp_path / "other"))
+    bad = [c for c in out["checks"] if not c[1]]
+    assert not bad and p.returncode == 0, bad
+
+
+def test_keyed_click_reaches_through_armctld(tmp_path):
+    """Everyone keyed (plant, viewer, armctld, client): the viewer's click TARGET is
+    signed by its client, the daemon accepts it, the arm reaches within 1 mm."""
+    png = tmp_path / "keyed.png"
+    p, out = netns(REPO / "tests" / "pygame" / "reach.py", "threejoint", 1.5, 1.5, "--viewer-click",
+                   "--snapshot", png, "--key", keyfile(tmp_path / "key"), timeout=90)
+    assert p.returncode == 0 and out["reached"], out
+    assert out["error_m"] < 1e-3

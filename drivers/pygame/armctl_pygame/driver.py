@@ -22,7 +22,7 @@ class Driver:
     """Owns a Plant and an lcm.LCM; run() until stopped or `duration` simulated seconds."""
 
     def __init__(self, plant, lc, prefix, lockstep=False, watchdog_ms=50.0, duration=0.0,
-                 on_state=None):
+                 on_state=None, key=None):
         self.p = plant
         self.lc = lc
         self.lockstep = lockstep
@@ -33,6 +33,8 @@ class Driver:
         self.ch_state = msgs.channel(prefix, "state")
         self.ch_driver = msgs.channel(prefix, "driver")
         self.gate = Gate(plant.n, self.watchdog_us)
+        if key is not None:   # COMMANDs authenticated by the gate's C, STATEs signed (ValueError: unusable key)
+            self.gate.key(key, msgs.channel(prefix, "command"))
         self.seq = -1
         self.steps = 0
         self.utime = 0
@@ -51,8 +53,11 @@ class Driver:
         lc.subscribe(msgs.channel(prefix, "command"), self._on_command)
 
     # ---- messages: every one leaves through _publish and arrives through
-    # _on_command (the place for a MAC step, issue 21's authentication)
+    # _on_command. With a key, STATE is signed here (DRIVER, like armsim's,
+    # is not an authenticated type) and the gate drops unauthenticated COMMANDs.
     def _publish(self, channel, data):
+        if channel == self.ch_state:
+            data = self.gate.sign(channel, data)
         self.lc.publish(channel, data)
 
     def _on_command(self, channel, data):

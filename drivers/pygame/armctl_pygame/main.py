@@ -2,7 +2,7 @@
 
     armctl-pygame --plant threejoint [--clock realtime|lockstep] [--prefix P]
                   [--integrator rk4|euler] [--substeps N] [--watchdog-ms MS]
-                  [--duration S] [--external-force FX,FY,FZ]
+                  [--duration S] [--external-force FX,FY,FZ] [--key FILE]
                   [--view | --snapshot FILE | --record DIR] [--view-only --plane xy|xz|yz]
 """
 import argparse
@@ -30,6 +30,10 @@ def parse(argv):
     ap.add_argument("--sched-fifo", metavar="PRIO", type=int,
                     help="realtime: run the plant (not its viewer) under SCHED_FIFO at PRIO, as armctld "
                          "--sched-fifo (a warning if not permitted); the plant sleeps between its periods")
+    ap.add_argument("--key", metavar="FILE",
+                    help="authenticate (lcmtypes/README.md \"Authentication\"): sign STATE, accept only "
+                         "COMMANDs with a valid MAC; the viewer signs what it sends and draws only "
+                         "authenticated messages")
     ap.add_argument("--quiet", action="store_true")
     v = ap.add_argument_group("viewer (its own process; headless without $DISPLAY)")
     v.add_argument("--view", action="store_true", help="open the viewer next to the plant")
@@ -73,7 +77,7 @@ def force(s):
 
 def viewer_args(a, prefix):
     out = ["--arm", a.plant, "--prefix", prefix, "--fps", str(a.fps)]
-    for k in ("plane", "snapshot", "record", "click", "ready"):
+    for k in ("plane", "snapshot", "record", "click", "ready", "key"):
         if getattr(a, k):
             out += ["--" + k, getattr(a, k)]
     return out
@@ -107,8 +111,11 @@ def main(argv=None):
             from None
     plant = Plant(arm, dt=0.001, integrator=a.integrator, substeps=a.substeps, safe_damping=a.damping,
                   external_force=a.external_force)
-    drv = Driver(plant, lc, prefix, lockstep=a.clock == "lockstep", watchdog_ms=a.watchdog_ms,
-                 duration=a.duration)
+    try:
+        drv = Driver(plant, lc, prefix, lockstep=a.clock == "lockstep", watchdog_ms=a.watchdog_ms,
+                     duration=a.duration, key=a.key)
+    except ValueError as e:   # the key file: its name and the fault, from the C
+        raise SystemExit(f"armctl-pygame: {e}") from None
     drv.install_signals()
     if not a.quiet:
         print(f"armctl-pygame: {arm.name} ({arm.ndof} joints), {a.clock} clock, {a.integrator} x{a.substeps}, "

@@ -73,9 +73,9 @@ class View:
 
 class Viewer:
     def __init__(self, arm, prefix, plane=None, snapshot=None, record=None, click=None, fps=30.0,
-                 ready=None):
+                 ready=None, key=None):
         import pygame
-        from armctl import client, msgs
+        from armctl import auth, client, msgs
         self.pg = pygame
         self.msgs = msgs
         self.arm = arm
@@ -86,11 +86,13 @@ class Viewer:
         self.fps = fps
         import lcm
         lc = lcm.LCM()
+        # key: the client signs what the viewer sends and drops unauthenticated
+        # STATE/STATUS; the TARGET and PATH it draws pass the same check
+        self.client = client.Client(prefix, lc=lc, key=key)   # its thread handles lc
         # the newest task TARGET on the wire, whoever sent it (a script, the CLI, us)
-        lc.subscribe(msgs.channel(prefix, "target"), self._on_target)
+        lc.subscribe(msgs.channel(prefix, "target"), auth.guard(self.client.auth, self._on_target))
         # the newest PATH request on the wire, re-planned (pathview.py)
-        lc.subscribe(msgs.channel(prefix, "path"), self._on_path)
-        self.client = client.Client(prefix, lc=lc)   # its thread handles lc
+        lc.subscribe(msgs.channel(prefix, "path"), auth.guard(self.client.auth, self._on_path))
         self.target = None          # world point of the newest TARGET or PATH target on the wire
         self.target_dir = None      # its controlled orientation: the hand's x axis, world
         self.path = None            # (seq, rows n x 3) of the newest PATH, or (seq, None, why)
@@ -350,13 +352,18 @@ def main(argv=None):
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--duration", type=float, default=0.0, help="wall seconds (0: until closed)")
     ap.add_argument("--ready", help="create this file once listening and a STATE is drawn")
+    ap.add_argument("--key", help="authenticate (armctl.auth): sign what is sent, draw only authenticated messages")
     a = ap.parse_args(argv)
     headless_default()
     from .main import load_arm
     arm = load_arm(a.arm)
     if a.record:
         os.makedirs(a.record, exist_ok=True)
-    v = Viewer(arm, (a.prefix or arm.name).upper(), a.plane, a.snapshot, a.record, None, a.fps, a.ready)
+    try:
+        v = Viewer(arm, (a.prefix or arm.name).upper(), a.plane, a.snapshot, a.record, None, a.fps, a.ready,
+                   key=a.key)
+    except ValueError as e:   # armctl.auth.KeyFileError: the file and the fault
+        raise SystemExit(f"armctl-pygame-viewer: --key {a.key}: {e}") from None
     if a.click is not None:
         p = np.zeros(3)
         p[v.view.a], p[v.view.b] = a.click[0], a.click[1]
