@@ -23,14 +23,21 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
 
 
-@pytest.fixture(scope="module")
-def demo(tmp_path_factory):
+@pytest.fixture(scope="module", params=["open", "keyed"])
+def demo(request, tmp_path_factory):
+    """The demo as make demo runs it, and again with every process keyed (issue 21:
+    armsim, armctld and the client authenticate; the markers on SIM are signed)."""
     out = tmp_path_factory.mktemp("demo")
     env = dict(os.environ, ARMCTL_BUILD=str(BUILD))
     env.pop("LCM_DEFAULT_URL", None)
+    key = []
+    if request.param == "keyed":
+        from armctl import auth
+        auth.keygen(str(out / "key"))
+        key = ["--key", str(out / "key")]
     t0 = time.monotonic()
-    p = subprocess.run([str(REPO / "tests" / "netns-run"), sys.executable, "-m", "armctl.demo", "--out", str(out)],
-                       capture_output=True, text=True, timeout=120, env=env, cwd=str(REPO))
+    p = subprocess.run([str(REPO / "tests" / "netns-run"), sys.executable, "-m", "armctl.demo", "--out", str(out)]
+                       + key, capture_output=True, text=True, timeout=120, env=env, cwd=str(REPO))
     return p, out, time.monotonic() - t0
 
 

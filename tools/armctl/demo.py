@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from . import arms, msgs, transformations
+from . import auth as _auth
 from ._lib import REPO, build_dir
 from .client import Client, FaultError
 from .path_planners import position_profiles as pp, velocity_profiles as vp
@@ -99,11 +100,40 @@ def send_markers(c, lc, legs, seq):
             k += 1
     m.n_markers = k
     d0 = c.driver(timeout=2.0).aux_applied
-    lc.publish(msgs.channel(c.prefix, "SIM"), m.encode())
+    ch = msgs.channel(c.prefix, "SIM")
+    lc.publish(ch, _auth.sign(c.auth, ch, m.encode()))   # with a key, armsim drops an unsigned one
     end = time.monotonic() + 2.0
     while time.monotonic() < end:
         if c.driver(timeout=1.0).aux_applied > d0:
             return True
+    return False
+
+
+def wait_logged(path, channel, utime, timeout):
+    """True once the lcm log at path holds a STATE on channel with utime >= utime
+    (read incrementally; an event still being written is re-read next time)."""
+    import lcm
+    pos, end = 0, time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            log = lcm.EventLog(str(path), "r")
+        except IOError:
+            log = None
+        if log is not None:
+            try:
+                log.seek(pos)
+                while True:
+                    e = log.read_next_event()
+                    if e is None:
+                        break
+                    pos = log.tell()
+                    if e.channel == channel and msgs.decode(msgs.state_t, e.data).utime >= utime:
+                        return True
+            except (IOError, ValueError, msgs.DecodeError):
+                pass   # a half-written event at the end: read again from pos
+            finally:
+                log.close()
+        time.sleep(0.1)
     return False
 
 
@@ -124,15 +154,24 @@ def run(args):
             for exe in ("armsim", "armctld"):
                 if not (bindir / exe).exists():
                     sys.exit(f"demo: {bindir / exe} not built; run make")
-            sim = procs.start("armsim", [str(bindir / "armsim"), "--arm", args.arm, "--prefix", prefix,
-                                         "--clock", "lockstep", "--quiet", "--snapshot", str(snap)])
-            dmn = procs.start("armctld", [str(bindir / "armctld"), "--arm", args.arm, "--prefix", prefix,
-                                          "--clock", "lockstep", "--quiet", "--stale-ms", "2000"])
+            keyed = ["--key", args.key] if args.key else []
+            # the lockstep pair runs as fast as the CPU lets it (~10 k messages/s);
+            # niced, it yields to lcm-logger, which on a busy machine otherwise
+            # loses whole seconds of them from its socket buffer (measured)
+            nice = ["nice", "-n", "5"]
+            sim = procs.start("armsim", nice + [str(bindir / "armsim"), "--arm", args.arm, "--prefix", prefix,
+                                                "--clock", "lockstep", "--quiet", "--snapshot", str(snap)] + keyed)
+            dmn = procs.start("armctld", nice + [str(bindir / "armctld"), "--arm", args.arm, "--prefix", prefix,
+                                                 "--clock", "lockstep", "--quiet", "--stale-ms", "2000"] + keyed)
             # (stale timeout 2 s, not lockstep's 0.5 s: a machine loaded enough to pause
             # the simulator that long should not fault the demo)
         logger = shutil.which("lcm-logger", path="/usr/bin:" + os.environ.get("PATH", ""))
-        lg = procs.start("lcm-logger", [logger, "-q", "--force", "-c", f"{prefix}_.*", str(log)])
-        c = Client(prefix)
+        # a 4 MB socket buffer (as far as net.core.rmem_max allows): ~0.4 s of the
+        # lockstep pair's traffic while the logger waits for a CPU
+        url = os.environ.get("LCM_DEFAULT_URL", "")
+        big = [f"--lcm-url={url}{'&' if '?' in url else '?'}recv_buf_size=4194304"] if url.startswith("udpm://") else []
+        lg = procs.start("lcm-logger", [logger, "-q", "--force", "-c", f"{prefix}_.*"] + big + [str(log)])
+        c = Client(prefix, key=args.key)
         import lcm
         lc = lcm.LCM()
         try:
@@ -175,6 +214,11 @@ def run(args):
                                 "a": legs[i][0], "b": xg})
         finally:
             c.close()
+        # lcm-logger writes what its socket buffer holds only as it gets a CPU:
+        # let it catch up with the last arrival before it is stopped (a stop
+        # drops the unread backlog; under load that was the whole last path)
+        if results and not wait_logged(log, msgs.channel(prefix, "state"), results[-1]["t_arr"], 15.0):
+            print("demo: lcm-logger did not catch up within 15 s; its log ends early")
         # stop: the logger first (so the log ends cleanly), then the daemon, then armsim
         rc, err = procs.stop(lg, signal.SIGINT)
         if rc != 0:
@@ -224,6 +268,8 @@ def main(argv=None):
     ap.add_argument("--attach", action="store_true",
                     help="use an armsim and armctld already running (e.g. realtime, by hand)")
     ap.add_argument("--timeout", type=float, default=30.0, help="wall seconds per target (default 30)")
+    ap.add_argument("--key", metavar="FILE",
+                    help="authenticate every message (armsim, armctld and this client get the key file)")
     args = ap.parse_args(argv)
     url = os.environ.get("LCM_DEFAULT_URL", "")
     if not args.attach and not url.startswith("udpm://") or (not args.attach and "ttl=0" not in url):
