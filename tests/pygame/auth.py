@@ -16,7 +16,6 @@ commands_applied):
 import json
 import os
 import pathlib
-import signal
 import subprocess
 import sys
 import time
@@ -29,6 +28,8 @@ sys.path.insert(0, str(REPO / "tests" / "drivers"))
 from conformance import D, Wire  # noqa: E402
 
 from armctl import auth  # noqa: E402
+
+import stop_procs  # noqa: E402
 
 PREFIX = "PGAUTH"
 N = 100
@@ -98,12 +99,7 @@ def main():
         check("D replay: still safe", d.mode == D.MODE_SAFE, d.mode)
         check("wire: every message decoded", not w.bad, w.bad[:3])
     finally:
-        plant.send_signal(signal.SIGTERM)
-        try:
-            rc = plant.wait(10)
-        except subprocess.TimeoutExpired:
-            plant.kill()
-            rc = plant.wait()
+        rc = stop_procs.stop([plant])[0]
         err = plant.stderr.read()
     check("plant exits 0", rc == 0, err[-400:])
     print(json.dumps({"checks": checks}))

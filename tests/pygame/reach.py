@@ -11,7 +11,6 @@ import argparse
 import json
 import os
 import pathlib
-import signal
 import subprocess
 import sys
 import time
@@ -19,6 +18,8 @@ import time
 import numpy as np
 
 from armctl import arms, client
+
+import stop_procs
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
@@ -90,22 +91,8 @@ def main():
         # the daemon first: a lockstep plant then freezes where it is, and the
         # viewer's last frame still shows the daemon's last STATUS (not a HOLD
         # for a plant that went away)
-        for p in reversed(procs):
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                pass
-        out["rc"] = []
-        for p in procs:
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-            out["rc"].append(p.returncode)
-            out.setdefault("stderr", []).append(p.stderr.read()[-600:])
+        out["rc"] = stop_procs.stop(procs[::-1])[::-1]
+        out["stderr"] = [p.stderr.read()[-600:] for p in procs]
     print(json.dumps(out))
     return 0 if out["reached"] and out["rc"] == [0, 0] else 1
 

@@ -11,12 +11,13 @@ inside tests/netns-run.
 import json
 import os
 import pathlib
-import signal
 import subprocess
 import sys
 import time
 
 import numpy as np
+
+import stop_procs
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ARMCTL_BUILD", REPO / "build"))
@@ -102,16 +103,7 @@ def main():
         out["error"] = f"{type(e).__name__}: {e}"
     finally:
         v.close()
-        for p in procs:
-            p.send_signal(signal.SIGTERM)
-        out["rc"] = []
-        for p in procs:
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-            out["rc"].append(p.returncode)
+        out["rc"] = stop_procs.stop(procs)
     print(json.dumps(out))
 
 
