@@ -724,9 +724,16 @@ def stale():
         # deadlines missed by an overrun are skipped, not run late: fewer ticks on a loaded machine
         check("rt_tick_rate", 0.6 * rate < (s1.ticks - s0.ticks) / dt < 1.05 * rate,
               ((s1.ticks - s0.ticks) / dt, s1.overruns - s0.overruns))
-        check("rt_stats_consistent", s1.period_us == 1e6 / rate and abs(s1.period_mean_us - s1.period_us) < 100
+        # the mean tick interval: never shorter than the period (less wake-up jitter);
+        # longer by the deadlines skipped, as far as rt_tick_rate allows (0.6 x rate)
+        check("rt_stats_consistent", s1.period_us == 1e6 / rate
+              and s1.period_us - 100 < s1.period_mean_us < s1.period_us / 0.6
               and 0 < s1.compute_median_us <= s1.compute_max_us and s1.jitter_median_us <= s1.jitter_max_us
-              and s1.stats_window_ticks == 1024 and 0 <= s1.overruns <= s1.ticks, s1)
+              and s1.stats_window_ticks == 1024 and 0 <= s1.overruns <= s1.ticks,
+              dict(period_us=s1.period_us, period_mean_us=s1.period_mean_us, compute_median_us=s1.compute_median_us,
+                   compute_max_us=s1.compute_max_us, jitter_median_us=s1.jitter_median_us,
+                   jitter_max_us=s1.jitter_max_us, window=s1.stats_window_ticks, overruns=s1.overruns,
+                   ticks=s1.ticks))
         check("rt_commands_answer_states", len(cmds) > 0.5 * (s1.ticks - s0.ticks) and
               all(b >= a for a, b in zip(seqs, seqs[1:])), (len(cmds), gaps))
         # kill the simulator: stale -> HOLD
