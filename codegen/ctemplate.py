@@ -122,3 +122,38 @@ def source_head(name, version, model, sha, joint_kinds):
     text = SOURCE_HEAD.substitute(name=name, version=version, model=model, sha=sha, n=n, n2=2 * n,
                                   n3=3 * n, n4=4 * n, n5=5 * n, n6=6 * n, jtypes=jtypes)
     return text.split("\n")
+
+
+FRAME_TABLE = string.Template("""\
+/* Frames other than EE for osc_terms: body (index into X, 12 = R row-major + p per chain body),
+ * joint (>= 0: an anchor frame, position A[3 joint]), joints moving it, offset (R 9, p 3). */
+static const int ${name}_fbody_[$nf] = {$body};
+static const int ${name}_fjoint_[$nf] = {$joint};
+static const int ${name}_fnj_[$nf] = {$nj};
+static const double ${name}_foff_[$nf][12] = {
+$off
+};
+
+/* T (4 x 4) of frame fi from the chain's world body transforms X and joint anchors A. */
+static void ${name}_frame_T_(const double *X, const double *A, int fi, double *T)
+{
+    const double *R = X + 12 * ${name}_fbody_[fi], *p = R + 9, *o = ${name}_foff_[fi];
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j)
+            T[4 * i + j] = R[3 * i] * o[j] + R[3 * i + 1] * o[3 + j] + R[3 * i + 2] * o[6 + j];
+        T[4 * i + 3] = ${name}_fjoint_[fi] >= 0 ? A[3 * ${name}_fjoint_[fi] + i]
+                                               : p[i] + R[3 * i] * o[9] + R[3 * i + 1] * o[10] + R[3 * i + 2] * o[11];
+    }
+    T[12] = T[13] = T[14] = 0.0;
+    T[15] = 1.0;
+}
+""")
+
+
+def frame_table(name, nf, body, joint, nj, off):
+    """The frame tables and NAME_frame_T_ as lines (body, joint, nj: lists of C numbers; off:
+    one C initialiser row of 12 numbers per frame)."""
+    text = FRAME_TABLE.substitute(name=name, nf=nf, body=", ".join(body), joint=", ".join(joint),
+                                  nj=", ".join(nj), off=",\n".join("    {%s}" % o for o in off))
+    return text.split("\n")

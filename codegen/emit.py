@@ -15,6 +15,7 @@ import time
 
 from . import ctemplate
 from . import symbolic as sym
+from .emit_staged import StagedEmit
 
 
 VERSION = "armctl-codegen 1.0"
@@ -63,6 +64,10 @@ class Printer:
             return "dq[%s]" % n[3:]
         if n.startswith("o_"):
             return "offset[%s]" % n[2:]
+        if n.startswith("v_"):
+            return "v[%s]" % n[2:]
+        if n.startswith("w_"):
+            return "w[%s]" % n[2:]
         return n
 
     def __call__(self, e):
@@ -165,7 +170,7 @@ class Printer:
         return (False, self.atom(e))
 
 
-class Emitter:
+class Emitter(StagedEmit):
     def __init__(self, model, name, source, sha, lumped_note, key=None):
         self.key = key or sha
         self.m = model
@@ -198,6 +203,8 @@ class Emitter:
             ("Cdq", "void", [q, dq, "double *c /* %d */" % n],
              ["Coriolis and centripetal torque C(q, dq) dq at joint velocities dq (rad/s, m/s),",
               "= MuJoCo's qfrc_bias(q, dq) - g(q)."]),
+            ("Cv", "void", [q, dq, "const double *v /* %d */" % n, "double *cv /* %d */" % n],
+             ["C(q, dq) v for any v (%d), without forming C: O(n) work; Cv(q, dq, dq) = Cdq." % n]),
         ]
         if self.m.with_derivs:
             fns += [
@@ -284,26 +291,44 @@ class Emitter:
     def _emit(self, progress):
         m = self.m
         c = ctemplate.source_head(self.name, VERSION, ctext(self.source), self.sha, [j.kind for j in m.arm.joints])
-        # Order matters: dJ adds temporaries to the shared Program as it goes.
-        parts = [("T", self.gen_T), ("J", self.gen_J),
-                 ("M", lambda: self.simple("M", "M", self.flatten(m.M), ["q"])),
-                 ("g", lambda: self.simple("g", "g", m.g, ["q"])),
-                 ("Cdq", lambda: self.simple("Cdq", "c", m.Cdq, ["q", "dq"]))]
+        c += self.frame_table() + self.stage_helpers()
+        fn = m.fn
+
+        def dyn(name, arr, outs, params):
+            if fn[name] == "staged":
+                return lambda: self.st_simple(name, arr, outs, params, m.stages_of[name])
+            return lambda: self.simple(name, arr, outs, params)
+
+        # Order matters: the chain dJ adds temporaries to the shared Program as it goes.
+        parts = [("T", self.st_T if fn["T"] == "staged" else self.gen_T),
+                 ("J", self.st_J if fn["J"] == "staged" else self.gen_J),
+                 ("M", dyn("M", "M", self.flatten(m.M), ["q"])),
+                 ("g", dyn("g", "g", m.g, ["q"])),
+                 ("Cdq", dyn("Cdq", "c", m.Cdq, ["q", "dq"])),
+                 ("Cv", dyn("Cv", "cv", m.Cv, ["q", "dq", "v"]))]
         if m.with_derivs:
-            parts += [("dJ", self.gen_dJ), ("C", lambda: self.simple("C", "C", self.flatten(m.C), ["q", "dq"]))]
-        parts.append(("osc_terms", self.gen_osc))
-        for label, fn in parts:
+            parts += [("dJ", self.st_dJ if fn["dJ"] == "staged" else self.gen_dJ),
+                      ("C", dyn("C", "C", self.flatten(m.C), ["q", "dq"]))]
+        parts.append(("osc_terms", self.st_osc if fn["osc_terms"] == "staged" else self.gen_osc))
+        for label, f in parts:
             t0 = time.time()
-            c += fn()
+            c += f()
             if progress:
-                sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (self.name, label, time.time() - t0))
+                sys.stderr.write("codegen: %s %-10s %6.2f s (%s)\n" % (self.name, label, time.time() - t0, fn[label]))
         c += self.descriptor()
         return "\n".join(c) + "\n", self.header()
+
+    @staticmethod
+    def zero_one():
+        return sym.Integer(0), sym.Integer(1)
 
     def rvec(self, fi, ind):
         """r = R offset, the offset in world axes; constant 0 and +-1 entries folded
         (the C compiler may not fold 0.0 * x itself: x could be Inf or NaN)."""
-        R = self.frame_R(fi)
+        return self.rvec_of(self.frame_R(fi), ind)
+
+    def rvec_of(self, R, ind):
+        """rvec for a rotation given as 9 expressions (row-major)."""
         out = ["%sdouble r[3];" % ind]
         for i in range(3):
             terms = []
@@ -422,44 +447,64 @@ class Emitter:
         _, d = self.block(outs, "    ")
         return L + d + self.assign(arr, outs, "    ") + ["}", ""]
 
+    def frame_table(self):
+        """Static tables and the helper osc_terms uses for frames other than EE: each frame is
+        its body's world transform (X, 12 per chain body) times a constant offset, an anchor
+        frame takes its position from A (MuJoCo's xanchor, before its own joint acts)."""
+        m, N, nf = self.m, self.name, len(self.m.frames)
+        body, joint, off, nj = [], [], [], []
+        for fi, f in enumerate(m.frames):
+            bi = f[2]
+            body.append(str(bi))
+            jf = m.frame_joint[fi]
+            joint.append(str(-1 if jf is None else jf))
+            nj.append(str(self.nj_of(fi)))
+            Rl, pl = m.frame_local[fi]
+            off.append(", ".join(fnum(x) for x in [v for row in Rl for v in row] + list(pl)))
+        return ctemplate.frame_table(N, nf, body, joint, nj, off)
+
     def gen_osc(self):
         m, N, n, nf = self.m, self.name, self.m.n, len(self.m.frames)
+        nb = len(m.arm.bodies)
         L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
              "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
-        Mflat = self.flatten(m.M)
-        base = Mflat + list(m.g)
+        wd = m.wd      # the fused call shares the world-frame kinematics (gen.py)
+        Mflat = self.flatten(wd.M)
+        base = Mflat + list(wd.g)
         idx, d = self.block(base, "    ")
         L += d
         L += ["    if (M) {"] + self.assign("M", Mflat, "        ") + ["    }"]
-        L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
-        _, d2 = self.block(m.Cdq, "        ", idx)
-        L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
-        L += ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
+        L += ["    if (g) {"] + self.assign("g", wd.g, "        ") + ["    }"]
+        _, d2 = self.block(wd.Cdq, "        ", idx)
+        L += ["    if (cdq) {"] + d2 + self.assign("cdq", wd.Cdq, "        ") + ["    }"]
+        fi = m.ee_frame
+        To = self.frame_T(fi)
+        Jo = self.flatten(m.jacobian(fi))
+        idx2, d3 = self.block(To + Jo, "        ", idx)
+        L += ["    if ((T || J) && frame == %d) { /* %s, folded */" % (fi, ctext(m.frames[fi][0]))] + d3
+        L += ["        if (T) {"] + self.assign("T", To, "            ") + ["        }"]
+        L += ["        if (J) {"] + self.assign("J", Jo, "            ")
+        L += ["            if (offset) {"] + self.rvec(fi, "                ")
+        L += ["                %s_shift_(J, r);" % N, "            }", "        }", "    } else if (T || J) {"]
+        L += ["        double Z[%d], A[%d], X[%d], Tf[16];" % (3 * n, 3 * n, 12 * nb)]
         za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
-        idxz, dz = self.block(za, "        ", idx)
+        xs = [x for bi in range(nb) for x in self.base_fk(bi)]
+        _, dz = self.block(za + xs, "        ", idx)
         L += dz
-        idx = sorted(set(idx) | set(idxz))
         for j in range(n):
             L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
             L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
-        for fi in range(nf):
-            To = self.frame_T(fi)
-            ee = fi == m.ee_frame
-            Jo = self.flatten(m.jacobian(fi)) if ee else []
-            idx2, d3 = self.block(To + Jo, "            ", idx)
-            L.append("        if (frame == %d) { /* %s */" % (fi, ctext(m.frames[fi][0])))
-            L += d3
-            L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
-            L += ["            if (J) {"]
-            if ee:
-                L += self.assign("J", Jo, "                ")
-            else:
-                L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
-                      "                %s_jac_(Z, A, p, %d, J);" % (N, self.nj_of(fi))]
-            L += ["                if (offset) {"] + self.rvec(fi, "                    ")
-            L += ["                    %s_shift_(J, r);" % N, "                }", "            }"]
-            L += ["        }"]
-        L += ["    }", "    return 0;", "}", ""]
+        L += ["        X[%d] = %s;" % (k, self.pr(x)) for k, x in enumerate(xs)]
+        L += ["        %s_frame_T_(X, A, frame, Tf);" % N,
+              "        if (T) {", "            int k;", "            for (k = 0; k < 16; ++k)",
+              "                T[k] = Tf[k];", "        }",
+              "        if (J) {", "            const double p[3] = {Tf[3], Tf[7], Tf[11]};",
+              "            %s_jac_(Z, A, p, %s_fnj_[frame], J);" % (N, N),
+              "            if (offset) {", "                double r[3];", "                int i;",
+              "                for (i = 0; i < 3; ++i)",
+              "                    r[i] = Tf[4 * i] * offset[0] + Tf[4 * i + 1] * offset[1] + Tf[4 * i + 2] * offset[2];",
+              "                %s_shift_(J, r);" % N, "            }", "        }", "    }",
+              "    return 0;", "}", ""]
         return self.void_unused(L)
 
     def descriptor(self):
@@ -497,8 +542,8 @@ class Emitter:
              "    .q_rest = %s_q_rest_, .armature = %s_armature_, .damping = %s_damping_," % (N, N, N),
              "    .gravity = {%s}," % ", ".join(fnum(x) for x in arm.gravity),
              "    .T = %s_T, .J = %s_J, .dJ = %s," % (N, N, (N + "_dJ") if m.with_derivs else "0"),
-             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq," % (
-                 N, N, (N + "_C") if m.with_derivs else "0", N),
+             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq, .Cv = %s_Cv," % (
+                 N, N, (N + "_C") if m.with_derivs else "0", N, N),
              "    .osc_terms = %s_osc_terms" % N,
              "};", ""]
         return L

@@ -1,25 +1,74 @@
-"""Symbolic recursive algorithms on the IR -> one straight-line program per arm.
+"""Symbolic recursive algorithms on the IR -> the programs emit.py prints, per function.
 
-The algorithms run once, symbolically, with every model constant folded in:
+The algorithms run once, symbolically, with every model constant folded in,
+over one shared program.Program (equal subexpressions become one temporary):
 kinematics.py (world frame: FK, frames, joint axes, anchors and twists, J and
-dJ of every frame) and dynamics.py (link frames: M, g, Cdq and the
-Christoffel C, what is emitted), over one shared program.Program, so equal
-subexpressions become one temporary (tests/codegen/world_dynamics.py holds the
-world-frame M, g, Cdq the tests check them against). Everything is built inside
+dJ of every frame) and, for the dynamics, one of three formulations:
+
+- "link" (dynamics.py): link frames, every inertia and joint axis a numeric
+  constant; the smallest code for short chains, but M needs a transform per
+  pair (O(n^2)) and C one per triple (O(n^3));
+- "world" (world.py): world frame, ~45 more multiplications per body, but
+  every pair term is one 6-element dot product, so the code grows ~n;
+- "staged" (staged.py): world.py cut into four shared stage helpers (FK,
+  inertias, twists, Coriolis parts), so each public function holds only its own remainder:
+  what keeps gcc's time and the code size near-linear past six joints.
+
+T, J and dJ are "chain" (progressive straight-line code per frame) or
+"staged" (the FK stage plus a frame table and column loops). `choose()` picks
+per function and size from the measurements in tools/bench/README.md
+(bench-scaling); dynamics.py's link-frame M, g, Cdq and C remain the
+independent check of the others (tests/codegen). Everything is built inside
 symbolic.building(), so SymPy and symengine give the same expressions.
 """
 from . import symbolic as sym
 from .dynamics import LinkDynamics
 from .kinematics import Kinematics
+from .staged import Staged
+from .world import WorldDynamics
+
+FUNCTIONS = ("T", "J", "dJ", "M", "g", "Cdq", "C", "Cv", "osc_terms")
+STAGED_FROM = 7   # joints: at and above, everything is staged (tools/bench/README.md, bench-scaling)
+
+
+def choose(n):
+    """{function: formulation} for an arm of n joints (see the module comment)."""
+    if n >= STAGED_FROM:
+        return {f: "staged" for f in FUNCTIONS}
+    return {"T": "chain", "J": "chain", "dJ": "chain", "M": "link", "g": "link", "Cdq": "link",
+            "C": "world", "Cv": "world", "osc_terms": "world"}
 
 
 class Model(Kinematics):
-    """Kinematics plus link-frame dynamics of one arm (what emit.Emitter prints)."""
+    """Kinematics plus the dynamics of one arm (what emit.Emitter prints)."""
 
-    def __init__(self, arm, with_derivs=True):
+    def __init__(self, arm, with_derivs=True, choice=None):
         with sym.building():
             super().__init__(arm)
             self.twists()
-            d = LinkDynamics(self, with_derivs)
+            self.fn = dict(choice or choose(arm.ndof))
+            if not with_derivs:
+                self.fn.pop("dJ", None)
+                self.fn.pop("C", None)
+            used = set(self.fn.values())
+            self.v = [sym.Symbol("v_%d" % i) for i in range(self.n)]
+            self.link = LinkDynamics(self, with_derivs and self.fn.get("C") == "link") if "link" in used else None
+            self.wd = WorldDynamics(self) if "world" in used else None
+            self.st = Staged(self) if "staged" in used else None
+            pick = {"link": self.link, "world": self.wd, "staged": self.st and self.st.dyn}
+            self.M = pick[self.fn["M"]].M
+            self.g = pick[self.fn["g"]].g
+            self.Cdq = pick[self.fn["Cdq"]].Cdq
+            self.C = None
+            if with_derivs:
+                self.C = self.link.C if self.fn["C"] == "link" else pick[self.fn["C"]].coriolis()
+            self.Cv = pick[self.fn["Cv"]].cv(self.v)
         self.with_derivs = with_derivs
-        self.M, self.g, self.Cdq, self.C = d.M, d.g, d.Cdq, d.C
+        self.stages_used = set()
+        need = {"T": ["fk"], "J": ["fk"], "dJ": ["fk", "twist"], "M": ["fk", "inertia"], "g": ["fk", "inertia"],
+                "Cdq": ["fk", "inertia", "twist"], "C": ["fk", "inertia", "twist", "coriolis"],
+                "Cv": ["fk", "inertia", "twist", "coriolis"], "osc_terms": ["fk", "inertia", "twist"]}
+        for f, how in self.fn.items():
+            if how == "staged":
+                self.stages_used |= set(need[f])
+        self.stages_of = need

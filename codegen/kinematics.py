@@ -4,10 +4,19 @@ joint axes, anchors and twists, and each frame's geometric Jacobian and its
 time derivative. Inputs: c_i = cos(q_i - ref_i), s_i = sin(q_i - ref_i) (or
 d_i = q_i - ref_i for a slide), dq_i.
 """
+import numpy as np
+
 from . import symbolic as sym
 from .errors import ModelError
-from .program import ZERO, Program, VOps, crm, nmat, num, nvec, rot
+from .program import ZERO, Program, VOps, crm, nmat, num, nvec, rot, snapf
 from .rotations import quat2mat
+
+EYE = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def _snapm(R):
+    """A numeric rotation rounded as nmat rounds it (what the symbolic frames use)."""
+    return [[snapf(float(x)) for x in row] for row in R]
 
 
 class Kinematics:
@@ -31,11 +40,41 @@ class Kinematics:
         self.jz, self.ja, self.jbody = [], [], []   # per joint: world axis, anchor, chain body index
         self.frames = []                   # (name, kind, body index, R, p, mj object name)
         self.frame_joint = []              # per frame: joint index for anchor frames, else None
+        self.frame_local = []              # per frame: numeric (R, p) in its body's frame (anchors: identity)
         k = 0
         for bi, b in enumerate(arm.bodies):
-            pw = V.add(pw, V.mv(R, nvec(b.pos)))
-            R = V.mm(R, nmat(quat2mat(b.quat)))
+            # The body's own constant pose (Cq, t) is applied lazily: a first hinge folds it
+            # into its rotation (R Cq rot(axis) = R G, G's entries numeric + numeric c + numeric s),
+            # one 3x3 product per body instead of two.
+            Cq = np.array(quat2mat(b.quat), dtype=float)
+            t = np.array(b.pos, dtype=float)
+            pending = True
             for j in b.joints:
+                if pending and j.kind == "hinge":
+                    ax, jp = np.array(j.axis, dtype=float), np.array(j.pos, dtype=float)
+                    z = V.mv(R, nvec(Cq @ ax))
+                    a = V.add(pw, V.mv(R, nvec(t + Cq @ jp)))
+                    ang = self.q[k] - num(j.ref)
+                    c = p.named("c%d" % k, sym.cos(ang))
+                    s = p.named("s%d" % k, sym.sin(ang))
+                    p.trig[s] = c
+                    K0 = Cq @ np.outer(ax, ax)
+                    Kc = Cq - K0
+                    Ks = Cq @ np.array([[0.0, -ax[2], ax[1]], [ax[2], 0.0, -ax[0]], [-ax[1], ax[0], 0.0]])
+                    G = [[p.let(num(snapf(K0[r][cc])) + num(snapf(Kc[r][cc])) * c + num(snapf(Ks[r][cc])) * s)
+                          for cc in range(3)] for r in range(3)]
+                    R = V.mm(R, G)
+                    pw = V.sub(a, V.mv(R, nvec(j.pos)))
+                    pending = False
+                    self.jz.append(z)
+                    self.ja.append(a)
+                    self.jbody.append(bi)
+                    k += 1
+                    continue
+                if pending:
+                    pw = V.add(pw, V.mv(R, nvec(t)))
+                    R = V.mm(R, nmat(Cq))
+                    pending = False
                 z = V.mv(R, nvec(j.axis))
                 a = V.add(V.mv(R, nvec(j.pos)), pw)
                 if j.kind == "hinge":
@@ -52,6 +91,9 @@ class Kinematics:
                 self.ja.append(a)
                 self.jbody.append(bi)
                 k += 1
+            if pending:
+                pw = V.add(pw, V.mv(R, nvec(t)))
+                R = V.mm(R, nmat(Cq))
             self.bR.append(R)
             self.bp.append(pw)
         self.first_moving = self.jbody[0]
@@ -62,19 +104,23 @@ class Kinematics:
             R, pb = self.bR[bi], self.bp[bi]
             self.frames.append((b.name, 0, bi, R, pb, b.name))
             self.frame_joint.append(None)
+            self.frame_local.append((_snapm(EYE), (0.0, 0.0, 0.0)))
             if b.inertial is not None:
                 ci = b.inertial
                 self.frames.append((b.name + ":com", 1, bi, V.mm(R, nmat(quat2mat(ci.quat))),
                                     V.add(pb, V.mv(R, nvec(ci.pos))), b.name))
                 self.frame_joint.append(None)
+                self.frame_local.append((_snapm(quat2mat(ci.quat)), tuple(snapf(x) for x in ci.pos)))
             for j in b.joints:
                 self.frames.append((j.name + ":anchor", 2, bi, R, self.ja[k], j.name))
                 self.frame_joint.append(k)
+                self.frame_local.append((_snapm(EYE), (0.0, 0.0, 0.0)))
                 k += 1
             for s in b.sites:
                 self.frames.append((s.name, 3, bi, V.mm(R, nmat(quat2mat(s.quat))),
                                     V.add(pb, V.mv(R, nvec(s.pos))), s.name))
                 self.frame_joint.append(None)
+                self.frame_local.append((_snapm(quat2mat(s.quat)), tuple(snapf(x) for x in s.pos)))
         names = [f[0] for f in self.frames]
         if len(set(names)) != len(names):
             dup = sorted({x for x in names if names.count(x) > 1})

@@ -29,6 +29,9 @@ SHIPPED = SHIPPED + tuple(sorted(p.stem for p in (REPO / "sim" / "models").glob(
 # Random arms: seeds 0..6 give 2..8 joints (ndof = 2 + seed % 7) and between
 # them every form (test_random_arms_cover_every_form checks that).
 RANDOM_SEEDS = tuple(range(7))
+# Long random arms (seed, ndof), every randarm form, beyond the 2..8 above: the
+# staged formulation (codegen/gen.py) at 12 and 16 joints. Arm id "randn<ndof>".
+BIG_RANDOM = ((7, 12), (8, 16))
 
 
 _FAST_CC = {}
@@ -64,6 +67,8 @@ class fast_cc:
 
 def model_path(arm_id, randarm_dir):
     """MJCF path of a shipped arm name or 'rand<seed>'."""
+    if arm_id.startswith("randn"):
+        return randarm_dir / ("randarm_n%s.xml" % arm_id[5:])
     if arm_id.startswith("rand"):
         return randarm_dir / ("randarm%s.xml" % arm_id[4:])
     return REPO / "sim" / "models" / (arm_id + ".xml")

@@ -53,6 +53,8 @@ def randarm_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("randarms")
     for s in cgcases.RANDOM_SEEDS:
         randarm.write_arm(s, d)
+    for s, n in cgcases.BIG_RANDOM:
+        randarm.write_arm(s, d, ndof=n, name="randarm_n%d" % n)
     return d
 
 
@@ -85,8 +87,8 @@ def case_for(randarm_dir):
     def get(arm_id):
         if arm_id.startswith("rand") and "randoms" not in _cases:
             _cases["randoms"] = True
-            _prebuild([cgcases.model_path("rand%d" % s, randarm_dir) for s in cgcases.RANDOM_SEEDS
-                       if "rand%d" % s not in _cases])
+            ids = ["rand%d" % s for s in cgcases.RANDOM_SEEDS] + ["randn%d" % n for _, n in cgcases.BIG_RANDOM]
+            _prebuild([cgcases.model_path(i, randarm_dir) for i in ids if i not in _cases])
         if arm_id not in _cases:
             p = cgcases.model_path(arm_id, randarm_dir)
             if not p.exists():

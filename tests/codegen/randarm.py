@@ -49,7 +49,8 @@ def _vec(rng, scale):
 
 
 class _Arm:
-    def __init__(self, seed):
+    def __init__(self, seed, ndof=None, serial=False):
+        self.serial = serial
         self.rng = random.Random(1000003 * seed + 17)
         self.seed = seed
         rng = self.rng
@@ -60,7 +61,7 @@ class _Arm:
         self.features = {"angle:" + self.angle_mode, "eulerseq:" + self.eulerseq}
         self.form_counter = seed * 5
         self.inertia_counter = seed * 3
-        self.ndof = 2 + seed % 7
+        self.ndof = 2 + seed % 7 if ndof is None else ndof
         # default-class joint axes, drawn per arm
         self.class_axis = {c: _vec(rng, 1.0) for c in ("hA", "hB", "sA")}
 
@@ -191,6 +192,9 @@ class _Arm:
         childclass_at = rng.randrange(n)          # chain body carrying childclass="hB"
         # every other arm: one chain body carries two joints (j_k and j_k+1), as MuJoCo allows
         double_at = rng.randrange(n - 1) if (self.seed % 2 == 0 and n >= 3) else -1
+        if self.serial:   # a plain serial chain of hinges: what bench-scaling compares with MuJoCo
+            slide = [False] * n
+            welded_after = branch_at = double_at = -1
         if double_at >= 0:
             childclass_at = double_at if childclass_at == double_at + 1 else childclass_at
             branch_at = double_at if branch_at == double_at + 1 else branch_at
@@ -309,22 +313,25 @@ def _rand_rot(rng):
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
 
 
-def make_arm(seed):
-    """(xml_text, features) for random arm `seed` (int >= 0); ndof = 2 + seed % 7."""
-    arm = _Arm(seed)
+def make_arm(seed, ndof=None, serial=False):
+    """(xml_text, features) for random arm `seed` (int >= 0); ndof = 2 + seed % 7 unless
+    given (>= 2; the scaling bench and tests use up to 16). serial: hinges only, no side
+    branch, welded body or two-joint body (every body of the MuJoCo model is on the chain)."""
+    arm = _Arm(seed, ndof, serial)
     xml = arm.build()
     return xml, frozenset(arm.features)
 
 
-def write_arm(seed, directory):
-    """Write random arm `seed` to directory/randarm<seed>.xml; returns (path, features)."""
+def write_arm(seed, directory, ndof=None, name=None, serial=False):
+    """Write random arm `seed` to directory/randarm<seed>.xml (or name.xml); returns (path, features)."""
     import pathlib
-    xml, feats = make_arm(seed)
-    path = pathlib.Path(directory) / ("randarm%d.xml" % seed)
+    xml, feats = make_arm(seed, ndof, serial)
+    path = pathlib.Path(directory) / ("%s.xml" % (name or "randarm%d" % seed))
     path.write_text(xml)
     return path, feats
 
 
 if __name__ == "__main__":
     import sys
-    print(make_arm(int(sys.argv[1]) if len(sys.argv) > 1 else 0)[0])
+    print(make_arm(int(sys.argv[1]) if len(sys.argv) > 1 else 0,
+                   int(sys.argv[2]) if len(sys.argv) > 2 else None)[0])

@@ -47,8 +47,8 @@ def _compile(tmp_path, c_file, header_text, tag):
 
 def _bumped(version):
     text = HEADER.read_text()
-    assert "#define ARMCTL_MODEL_ABI_VERSION 1\n" in text
-    return text.replace("#define ARMCTL_MODEL_ABI_VERSION 1\n", "#define ARMCTL_MODEL_ABI_VERSION %d\n" % version)
+    assert "#define ARMCTL_MODEL_ABI_VERSION 2\n" in text
+    return text.replace("#define ARMCTL_MODEL_ABI_VERSION 2\n", "#define ARMCTL_MODEL_ABI_VERSION %d\n" % version)
 
 
 def _grown():
@@ -73,7 +73,7 @@ def test_python_mirror_matches_header(onejoint_c, tmp_path):
     assert ".abi_version = ARMCTL_MODEL_ABI_VERSION," in text and ".struct_size = (int)sizeof(armctl_model)," in text
 
 
-@pytest.mark.parametrize("tag,header,words", [("v99", lambda: _bumped(99), ["version 99", "expects version 1"]),
+@pytest.mark.parametrize("tag,header,words", [("v99", lambda: _bumped(99), ["version 99", "expects version 2"]),
                                               ("grown", _grown, ["size", "bytes", "model.h"])])
 def test_loader_refuses_other_abi(onejoint_c, tmp_path, tag, header, words):
     from armctl import arms
@@ -94,7 +94,7 @@ def test_c_check(onejoint_c, tmp_path):
     probe.write_text('#include "armctl/model.h"\nextern const armctl_model onejoint_model;\n'
                      "int probe(void) { return armctl_model_abi_ok(&onejoint_model); }\n")
     got = {}
-    for tag, text in (("ok", HEADER.read_text()), ("v2", _bumped(2)), ("grown", _grown())):
+    for tag, text in (("ok", HEADER.read_text()), ("v3", _bumped(3)), ("grown", _grown())):
         obj = tmp_path / ("arm_%s.o" % tag)
         subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-fPIC", "-c",
                         "-I", str(_include(tmp_path, text, tag)), "-I", str(onejoint_c.parent),
@@ -103,4 +103,4 @@ def test_c_check(onejoint_c, tmp_path):
         subprocess.run(["cc"] + CFLAGS + ["-I", str(REPO / "core" / "include"), "-o", str(so), str(probe),
                                           str(obj), "-lm"], check=True)
         got[tag] = ctypes.CDLL(str(so)).probe()
-    assert got == {"ok": 1, "v2": 0, "grown": 0}
+    assert got == {"ok": 1, "v3": 0, "grown": 0}

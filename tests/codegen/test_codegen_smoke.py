@@ -194,6 +194,9 @@ def test_fused_and_derivatives_consistent():
         np.testing.assert_allclose(c, arm.Cdq(q, dq), atol=1e-14)
         C = arm.C(q, dq)
         np.testing.assert_allclose(C @ dq, arm.Cdq(q, dq), atol=1e-12)
+        v = rng.normal(size=n)
+        np.testing.assert_allclose(arm.Cv(q, dq, v), C @ v, atol=1e-12)
+        np.testing.assert_allclose(arm.Cv(q, dq, dq), arm.Cdq(q, dq), atol=1e-12)
         h = 1e-6
         Md = (arm.M(q + h * dq) - arm.M(q - h * dq)) / (2 * h)
         np.testing.assert_allclose(C + C.T, Md, atol=1e-8)
@@ -398,34 +401,60 @@ def test_cache_follows_model_generator_and_name(tmp_path, monkeypatch):
     np.testing.assert_array_equal(e.M([0.3, -0.4]), c.M([0.3, -0.4]))
 
 
-def _evaluate(model, exprs, q, dq):
-    """Numeric values of symbolic outputs of a gen.Model, by walking its temporaries."""
+def _evaluate(model, exprs, q, dq, v=None):
+    """Numeric values of symbolic outputs of a gen.Model, by walking its temporaries (and the
+    staged work-array slots w_k, each its own expression)."""
     env = {}
     for i, s in enumerate(model.q):
         env[s] = float(q[i])
     for i, s in enumerate(model.dq):
         env[s] = float(dq[i])
-    for i in model.p.needed(exprs):      # only the temporaries these outputs read, in order
-        s, e = model.p.defs[i]
-        env[s] = float(e.subs({x: env[x] for x in e.free_symbols}))
-    return np.array([float(e.subs({x: env[x] for x in e.free_symbols})) for e in exprs])
+    for i, s in enumerate(model.v):
+        env[s] = float(0.0 if v is None else v[i])
+    st = model.st
+
+    def val(e):
+        for x in e.free_symbols:
+            if x in env:
+                continue
+            if x.name.startswith("w_"):
+                env[x] = val(st.slots[int(x.name[2:])][1])
+            else:
+                env[x] = val(model.p.defs[model.p.index[x]][1])
+        return float(e.subs({x: env[x] for x in e.free_symbols})) if e.free_symbols else float(e)
+
+    import sys as _sys
+    _sys.setrecursionlimit(max(_sys.getrecursionlimit(), 100000))
+    return np.array([val(e) for e in exprs])
 
 
-def test_world_and_link_frame_dynamics_agree():
-    """The emitted link-frame M, g, Cdq against gen.py's independent world-frame versions."""
+def test_link_world_and_staged_dynamics_agree():
+    """The three formulations gen.py chooses between (link frames, world frame, staged world
+    frame) give the same M, g, Cdq and C, and Cv = C v, on branchy (slide, fullinertia, welded
+    body, lumped finger); plus tests/codegen/world_dynamics.py's independent world-frame M, g,
+    Cdq. 1e-12 absolute (the same maths in another order)."""
     from codegen import gen, mjcf, sources
     from world_dynamics import world_dynamics
     arm = mjcf.parse(sources.to_mjcf(BRANCHY), str(BRANCHY))
-    m = gen.Model(arm)
-    M_world, g_world, Cdq_world = world_dynamics(m)
-    n = m.n
+    flat = lambda A: [x for row in A for x in row]  # noqa: E731
+    models = {how: gen.Model(arm, choice={f: ("chain" if f in ("T", "J", "dJ") else how)
+                                          for f in gen.FUNCTIONS if f not in ("Cv", "osc_terms")}
+                                         | {"Cv": "world" if how == "link" else how, "osc_terms": "world"})
+              for how in ("link", "world", "staged")}
+    n = models["link"].n
     rng = np.random.default_rng(11)
-    for _ in range(3):
-        q, dq = rng.uniform(-1, 1, n), rng.normal(size=n)
-        flat = lambda A: [x for row in A for x in row]  # noqa: E731
-        a = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq), q, dq)
-        b = _evaluate(m, flat(M_world) + list(g_world) + list(Cdq_world), q, dq)
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+    ref = models["link"]
+    Mw, gw, cw = world_dynamics(ref)
+    for _ in range(2):
+        q, dq, v = rng.uniform(-1, 1, n), rng.normal(size=n), rng.normal(size=n)
+        a = _evaluate(ref, flat(ref.M) + list(ref.g) + list(ref.Cdq) + flat(ref.C), q, dq)
+        np.testing.assert_allclose(_evaluate(ref, flat(Mw) + list(gw) + list(cw), q, dq), a[:n * n + 2 * n],
+                                   rtol=0, atol=1e-12)
+        C = a[n * n + 2 * n:].reshape(n, n)
+        for how, m in models.items():
+            b = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq) + flat(m.C), q, dq)
+            np.testing.assert_allclose(b, a, rtol=0, atol=1e-12, err_msg=how)
+            np.testing.assert_allclose(_evaluate(m, m.Cv, q, dq, v), C @ v, rtol=0, atol=1e-12, err_msg=how)
 
 
 def test_make_regenerates_only_on_model_or_generator_change(tmp_path):

@@ -11,7 +11,10 @@ zero velocity so MuJoCo's arm sub-block equals codegen's lumped model:
   coordinates), against mj_jac of that world point on the frame's body,
   columns = the chain's dofs; Tx at the same offset against the world point;
 - M against mj_fullM's arm block minus dof_armature (armature is plant, not M);
-- g against qfrc_bias at dq = 0; Cdq against qfrc_bias(q, dq) - qfrc_bias(q, 0).
+- g against qfrc_bias at dq = 0; Cdq, Cv(q, dq, dq) and C(q, dq) dq against
+  qfrc_bias(q, dq) - qfrc_bias(q, 0); Cv(q, dq, v) against C(q, dq) v (1e-12) for a random v.
+- The arms: every shipped one, randarm seeds 0..6 (2..8 joints) and two long random
+  arms of 12 and 16 joints (cgcases.BIG_RANDOM, the staged formulation; 100 states).
 
 Tolerance: |ours - MuJoCo| <= TOL * scale, scale = max(|MuJoCo's array|, 1),
 TOL = 1e-9. Where the model uses `fullinertia`, MuJoCo eigen-decomposes it
@@ -33,7 +36,8 @@ N_STATES = 1000
 TOL = 1e-9
 TOL_FULL = 1e-8
 
-ARMS = list(SHIPPED) + ["rand%d" % s for s in RANDOM_SEEDS]
+ARMS = list(SHIPPED) + ["rand%d" % s for s in RANDOM_SEEDS] + ["randn%d" % n for _, n in _cf.BIG_RANDOM]
+N_STATES_BIG = 100   # the 12- and 16-joint arms: ~70 frames each, fewer states
 
 
 @pytest.mark.parametrize("arm_id", ARMS)
@@ -62,7 +66,7 @@ def test_vs_mujoco(case_for, arm_id):
     rng = np.random.default_rng(zlib.crc32(arm_id.encode()))
     worst = Worst(arm_id)
     states = []
-    for k in range(N_STATES):
+    for k in range(N_STATES_BIG if arm_id.startswith("randn") else N_STATES):
         q, dq = case.sample(rng)
         states.append((q, dq))
         where = (k, "")
@@ -89,7 +93,14 @@ def test_vs_mujoco(case_for, arm_id):
             worst.add("J[%s,x]" % fname, arm.J(fname, q, x=x), case.jac(b, px), tol_f,
                       (k, x))
         case.forward(q, dq)
-        worst.add("Cdq", arm.Cdq(q, dq), mjm.qfrc_bias()[dofs] - gref, tol_dyn, where)
+        cref = mjm.qfrc_bias()[dofs] - gref
+        worst.add("Cdq", arm.Cdq(q, dq), cref, tol_dyn, where)
+        worst.add("Cv(dq)", arm.Cv(q, dq, dq), cref, tol_dyn, where)
+        if k % 10 == 0:     # C v for another v: the matrix is checked by C dq above and test_codegen_smoke
+            v = rng.normal(size=case.n)
+            C = arm.C(q, dq)
+            worst.add("C dq", C @ dq, cref, tol_dyn, where)
+            worst.add("Cv", arm.Cv(q, dq, v), C @ v, 1e-12, (k, "v"))
     worst.check(states)
 
 

@@ -228,7 +228,7 @@ def _arm_against_header(tmp_path, edit, tag):
 
 
 def _bump(text):
-    old = "#define ARMCTL_MODEL_ABI_VERSION 1\n"
+    old = "#define ARMCTL_MODEL_ABI_VERSION 2\n"
     assert old in text
     return text.replace(old, "#define ARMCTL_MODEL_ABI_VERSION 7\n")
 

@@ -56,11 +56,12 @@ _JF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, ctypes.c_int, _vp, _vp)
 _DJF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp)
 _MF = ctypes.CFUNCTYPE(None, _vp, _vp)
 _CF = ctypes.CFUNCTYPE(None, _vp, _vp, _vp)
+_CVF = ctypes.CFUNCTYPE(None, _vp, _vp, _vp, _vp)
 _OF = ctypes.CFUNCTYPE(ctypes.c_int, _vp, _vp, ctypes.c_int, _vp, _vp, _vp, _vp, _vp, _vp)
 
 
 # ARMCTL_MODEL_ABI_VERSION of the core/include/armctl/model.h that _Model mirrors.
-ABI_VERSION = 1
+ABI_VERSION = 2
 
 
 class ABIError(RuntimeError):
@@ -100,6 +101,7 @@ class _Model(ctypes.Structure):
         ("g", _MF),
         ("C", _CF),
         ("Cdq", _CF),
+        ("Cv", _CVF),
         ("osc_terms", _OF),
         # ---- end of armctl_model --------------------------------------------
     ]
@@ -451,6 +453,13 @@ class Arm:
         q, dq = self._q(q), self._dq(dq)
         out = np.zeros((self.ndof, self.ndof))
         self._d.C(_ptr(q), _ptr(dq), _ptr(out))
+        return out
+
+    def Cv(self, q, dq, v):
+        """C(q, dq) v without forming C (= Cdq at v = dq)."""
+        q, dq, v = self._q(q), self._dq(dq), self._dq(v)
+        out = np.zeros(self.ndof)
+        self._d.Cv(_ptr(q), _ptr(dq), _ptr(v), _ptr(out))
         return out
 
     def osc_terms(self, name, q, dq, x=None):

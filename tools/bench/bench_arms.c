@@ -5,7 +5,7 @@
  * The generated descriptor (ARM_DESC, set with -D at build time) and MuJoCo
  * run on the same MJCF file at the same random states (joints off the arm
  * chain, e.g. the Jaco2's fingers, stay at qpos0 with zero velocity). Timed:
- * the generated M, g, Cdq, J(EE), T(EE), dJ(EE) and C (when generated), and
+ * the generated M, g, Cdq, Cv (v = another state's q), J(EE), T(EE), dJ(EE) and C (when generated), and
  * the fused osc_terms(EE), against exactly mj_kinematics + mj_comPos + mj_crb
  * + mj_fullM + mj_jacSite + mj_rne(flg_acc=0) (the baseline), and, for
  * information, the same sequence with mj_comVel added (without it mj_rne's
@@ -80,7 +80,7 @@ static void mj_set_state(bench *b, int k)
     }
 }
 
-enum fn { F_M, F_G, F_CDQ, F_J, F_T, F_OSC, F_DJ, F_C, F_MJSEQ, F_MJSEQ_VEL };
+enum fn { F_M, F_G, F_CDQ, F_CV, F_J, F_T, F_OSC, F_DJ, F_C, F_MJSEQ, F_MJSEQ_VEL };
 
 static void call(bench *b, enum fn f, int k)
 {
@@ -90,6 +90,7 @@ static void call(bench *b, enum fn f, int k)
     case F_M: a->M(q, b->M); break;
     case F_G: a->g(q, b->g); break;
     case F_CDQ: a->Cdq(q, dq, b->c); break;
+    case F_CV: a->Cv(q, dq, b->q[(k + 1) % NSTATES], b->c); break;
     case F_J: a->J(q, b->ee, NULL, b->J); break;
     case F_T: a->T(q, b->ee, b->T); break;
     case F_OSC: a->osc_terms(q, dq, b->ee, NULL, b->T, b->J, b->M, b->g, b->c); break;
@@ -169,7 +170,7 @@ int main(int argc, char **argv)
     double med, p99, mj_med, mj_p99, mjv_med, mjv_p99, eM, eb, eJ;
     const char *name;
     static const struct { enum fn f; const char *suffix; } fns[] = {
-        {F_M, "M"}, {F_G, "g"}, {F_CDQ, "Cdq"}, {F_J, "J_EE"}, {F_T, "T_EE"},
+        {F_M, "M"}, {F_G, "g"}, {F_CDQ, "Cdq"}, {F_CV, "Cv"}, {F_J, "J_EE"}, {F_T, "T_EE"},
         {F_DJ, "dJ_EE"}, {F_C, "C"},
     };
 

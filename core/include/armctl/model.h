@@ -22,8 +22,8 @@
  * stores the version and sizeof(armctl_model) it was compiled against, and a
  * loader refuses one whose values differ from its own (armctl.arms checks
  * both; a dlopen loader calls armctl_model_abi_ok), as MuJoCo checks
- * mjVERSION_HEADER against mj_version(). */
-#define ARMCTL_MODEL_ABI_VERSION 1
+ * mjVERSION_HEADER against mj_version(). 2: Cv added. */
+#define ARMCTL_MODEL_ABI_VERSION 2
 
 enum armctl_joint_type { ARMCTL_JOINT_HINGE = 0, ARMCTL_JOINT_SLIDE = 1 };
 
@@ -71,6 +71,8 @@ typedef struct armctl_model {
     void (*C)(const double *q, const double *dq, double *C);
     /* Coriolis/centripetal torque C(q,dq) dq. c: ndof. */
     void (*Cdq)(const double *q, const double *dq, double *c);
+    /* C(q,dq) v for any v (ndof), without forming C (Cv(q, dq, dq) = Cdq). cv: ndof. */
+    void (*Cv)(const double *q, const double *dq, const double *v, double *cv);
     /* Everything one OSC step needs, shared subexpressions: T (4x4) of `frame` itself
      * (the offset does not move it: the point is at T.[offset; 1]), J (6 x ndof) of the
      * point `offset`, M (ndof x ndof), g (ndof), Cdq (ndof). Any output may be NULL.
