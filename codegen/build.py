@@ -43,6 +43,7 @@ def compile_shared(c_path, so_path, cc=None):
     """cc -shared -O2 the generated C (warnings are errors)."""
     cc = cc or os.environ.get("CC", "cc")
     cmd = [cc, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2", "-fPIC", "-shared",
+           "-ffunction-sections", "-fdata-sections",
            "-I", str(INCLUDE), "-I", str(pathlib.Path(c_path).parent), "-o", str(so_path), str(c_path), "-lm"]
     subprocess.run(cmd, check=True)
 

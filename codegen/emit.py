@@ -13,7 +13,7 @@ import sys
 import textwrap
 import time
 
-from . import ctemplate
+from . import cloop, ctemplate
 from . import symbolic as sym
 from .emit_staged import StagedEmit
 
@@ -309,7 +309,8 @@ class Emitter(StagedEmit):
         if m.with_derivs:
             parts += [("dJ", self.st_dJ if fn["dJ"] == "staged" else self.gen_dJ),
                       ("C", dyn("C", "C", self.flatten(m.C), ["q", "dq"]))]
-        parts.append(("osc_terms", self.st_osc if fn["osc_terms"] == "staged" else self.gen_osc))
+        osc = {"staged": self.st_osc, "world": self.gen_osc, "loop": self.loop_osc}[fn["osc_terms"]]
+        parts.append(("osc_terms", osc))
         for label, f in parts:
             t0 = time.time()
             c += f()
@@ -317,6 +318,13 @@ class Emitter(StagedEmit):
                 sys.stderr.write("codegen: %s %-10s %6.2f s (%s)\n" % (self.name, label, time.time() - t0, fn[label]))
         c += self.descriptor()
         return "\n".join(c) + "\n", self.header()
+
+    def loop_osc(self):
+        """osc_terms as compact loops over constant tables (cloop.py)."""
+        N = self.name
+        L = cloop.loop_source(N, self.m.arm, len(self.m.frames), fnum)
+        return L + self.head("osc_terms") + ["{", "    return %s_losc_(q, dq, frame, offset, T, J, M, g, cdq);" % N,
+                                             "}", ""]
 
     @staticmethod
     def zero_one():
@@ -468,7 +476,7 @@ class Emitter(StagedEmit):
         nb = len(m.arm.bodies)
         L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
              "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
-        wd = m.wd      # the fused call shares the world-frame kinematics (gen.py)
+        wd = m.osc_dyn   # link- or world-frame, whichever is cheaper for this arm (gen.py)
         Mflat = self.flatten(wd.M)
         base = Mflat + list(wd.g)
         idx, d = self.block(base, "    ")

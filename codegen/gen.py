@@ -15,7 +15,10 @@ dJ of every frame) and, for the dynamics, one of three formulations:
   what keeps gcc's time and the code size near-linear past six joints.
 
 T, J and dJ are "chain" (progressive straight-line code per frame) or
-"staged" (the FK stage plus a frame table and column loops). `choose()` picks
+"staged" (the FK stage plus a frame table and column loops); osc_terms is
+"world" (straight-line, what is fastest while it fits the instruction cache)
+or "loop" (cloop.py: the same world-frame algorithms as C loops over constant
+tables, ~5 KiB of code at any n). `choose()` picks
 per function and size from the measurements in tools/bench/README.md
 (bench-scaling); dynamics.py's link-frame M, g, Cdq and C remain the
 independent check of the others (tests/codegen). Everything is built inside
@@ -28,15 +31,29 @@ from .staged import Staged
 from .world import WorldDynamics
 
 FUNCTIONS = ("T", "J", "dJ", "M", "g", "Cdq", "C", "Cv", "osc_terms")
-STAGED_FROM = 7   # joints: at and above, everything is staged (tools/bench/README.md, bench-scaling)
+STAGED_FROM = 7    # joints: at and above, every function but osc_terms is staged
+LOOP_FROM = 11     # joints: at and above, osc_terms is cloop.py's loops (tools/bench/README.md)
+
+
+def op_count(prog, exprs):
+    """Arithmetic operations of exprs and every temporary they need (a function's cost proxy)."""
+    def count(e):
+        if e.is_Number or e.is_Symbol:
+            return 0
+        a = e.args
+        return max(len(a) - 1, 1) + sum(count(x) for x in a)
+    return sum(count(prog.defs[i][1]) for i in prog.needed(exprs)) + sum(count(e) for e in exprs)
 
 
 def choose(n):
-    """{function: formulation} for an arm of n joints (see the module comment)."""
-    if n >= STAGED_FROM:
-        return {f: "staged" for f in FUNCTIONS}
-    return {"T": "chain", "J": "chain", "dJ": "chain", "M": "link", "g": "link", "Cdq": "link",
-            "C": "world", "Cv": "world", "osc_terms": "world"}
+    """{function: formulation} for an arm of n joints (see the module comment and the
+    measurements behind the thresholds in tools/bench/README.md, bench-scaling)."""
+    if n < STAGED_FROM:
+        return {"T": "chain", "J": "chain", "dJ": "chain", "M": "link", "g": "link", "Cdq": "link",
+                "C": "world", "Cv": "world", "osc_terms": "world"}
+    out = {f: "staged" for f in FUNCTIONS}
+    out["osc_terms"] = "loop" if n >= LOOP_FROM else "world"
+    return out
 
 
 class Model(Kinematics):
@@ -63,6 +80,18 @@ class Model(Kinematics):
             if with_derivs:
                 self.C = self.link.C if self.fn["C"] == "link" else pick[self.fn["C"]].coriolis()
             self.Cv = pick[self.fn["Cv"]].cv(self.v)
+            # the straight-line osc_terms: link- or world-frame dynamics, whichever has fewer
+            # operations for this arm (axis-aligned DH arms fold far more in link frames)
+            self.osc_dyn = self.wd
+            if self.fn["osc_terms"] == "world" and self.link is not None:
+                def cost(d):
+                    ee = self.frames[self.ee_frame]
+                    outs = [x for row in d.M for x in row] + list(d.g) + list(d.Cdq) + \
+                        [x for row in ee[3] for x in row] + list(ee[4]) + \
+                        [x for row in self.jacobian(self.ee_frame) for x in row]
+                    return op_count(self.p, outs)
+                if cost(self.link) < cost(self.wd):
+                    self.osc_dyn = self.link
         self.with_derivs = with_derivs
         self.stages_used = set()
         need = {"T": ["fk"], "J": ["fk"], "dJ": ["fk", "twist"], "M": ["fk", "inertia"], "g": ["fk", "inertia"],

@@ -19,6 +19,13 @@ ARM_NAMES     := $(basename $(notdir $(sort $(wildcard sim/models/*.xml))))
 CODEGEN_SRCS  := $(sort $(wildcard codegen/*.py)) core/include/armctl/model.h
 ARM_LIBS_SO   := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).so)
 ARM_LIBS_A    := $(foreach a,$(ARM_NAMES),$(ARMS_DIR)/$(a)/lib$(a).a)
+# Generated arms only: one section per function and per table, so a static link that
+# uses only NAME_osc_terms (not the descriptor) drops the rest with --gc-sections
+# (tests/codegen/test_sections.py); and no variable-location tracking under -g, which
+# is most of gcc's time on long straight-line functions (bench-scaling's cc_s) while
+# the line tables stay.
+ARM_CFLAGS    := -ffunction-sections -fdata-sections \
+                 $(shell $(CC) -fno-var-tracking-assignments -E -x c /dev/null >/dev/null 2>&1 && echo -fno-var-tracking-assignments)
 
 define ARM_RULES
 $(ARMS_DIR)/$(1)/$(1).c: sim/models/$(1).xml $(CODEGEN_SRCS)
@@ -27,7 +34,7 @@ $(ARMS_DIR)/$(1)/$(1).c: sim/models/$(1).xml $(CODEGEN_SRCS)
 $(ARMS_DIR)/$(1)/$(1).h: $(ARMS_DIR)/$(1)/$(1).c
 	@test -f $$@
 $(ARMS_DIR)/$(1)/$(1).o: $(ARMS_DIR)/$(1)/$(1).c $(ARMS_DIR)/$(1)/$(1).h
-	$(CC) $(CFLAGS) -I$(ARMS_DIR)/$(1) -c $$< -o $$@
+	$(CC) $(CFLAGS) $(ARM_CFLAGS) -I$(ARMS_DIR)/$(1) -c $$< -o $$@
 $(ARMS_DIR)/$(1)/lib$(1).a: $(ARMS_DIR)/$(1)/$(1).o
 	rm -f $$@ && ar rcs $$@ $$^
 $(ARMS_DIR)/$(1)/lib$(1).so: $(ARMS_DIR)/$(1)/$(1).o

@@ -159,12 +159,16 @@ static void qr_pinv_apply(const double A[], const double r[6], int n, const doub
     }
 }
 
-/* out (n) = C(q, dq) v. The one place Sliding multiplies by C: it forms C
- * (n x n, into Cw) today; a generated product C(q, dq) v (the descriptor's
- * Cdq is its v = dq case) can replace the body without the matrix. */
+/* out (n) = C(q, dq) v. The one place Sliding multiplies by C: the generated
+ * product Cv (O(n), the same Christoffel C; ABI 2) when the descriptor has it,
+ * else C formed into Cw (n x n) and multiplied. */
 static void coriolis_times(const armctl_model *m, const double q[], const double dq[],
                            const double v[], double Cw[], double out[])
 {
+    if (m->Cv) {
+        m->Cv(q, dq, v, out);
+        return;
+    }
     m->C(q, dq, Cw);
     armctl_la_mv(Cw, v, m->ndof, m->ndof, out);
 }

@@ -240,7 +240,7 @@ def _grow(text):
 
 @pytest.mark.parametrize("tag,edit,says", [
     ("bumped", _bump, "version 7, struct_size"),
-    ("grown", _grow, "expects version 1"),
+    ("grown", _grow, "expects version 2"),
 ])
 def test_descriptor_of_another_abi_is_refused(tmp_path, tag, edit, says):
     """The dlopen loader checks abi_version / struct_size before reading anything else."""
@@ -258,7 +258,7 @@ def test_descriptor_of_another_abi_is_refused(tmp_path, tag, edit, says):
                         'int main(void){printf("%d", (int)sizeof(armctl_model));return 0;}\n', text=True,
                         check=True, capture_output=True)
     ours = subprocess.run([str(tmp_path / "sz")], capture_output=True, text=True, check=True).stdout
-    assert f"expects version 1, {ours} bytes" in p.stderr, p.stderr
+    assert f"expects version 2, {ours} bytes" in p.stderr, p.stderr
     assert (tag == "grown") == (int(ours) != size) and (tag == "bumped") == (ver == 7)
 
 

@@ -17,9 +17,12 @@
 #include "armctl/la.h"
 
 /* Generated straight-line code spills many temporaries; at -O2 the largest
- * today is jaco2_C at about 2.6 KB (ur5_C 2.1 KB). C is not on the OSC
- * tick's path (C.dq comes from osc_terms, 1.1-1.4 KB). */
-#define ARM_FRAME_MAX 4096
+ * of the six-joint arms is jaco2_C at about 2.6 KB (ur5_C 2.1 KB). From 7
+ * joints on, codegen's staged functions (codegen/staged.py) hold their work
+ * array on the stack, 8 bytes x ~45 per joint: the 7-joint iiwa14_Cv is
+ * 5.6 KB (a random 16-joint arm's C 13 KB, not shipped). C is not on the OSC
+ * tick's path (C.dq comes from osc_terms: 1.1-1.4 KB at 6 joints, 3.4 KB at 7). */
+#define ARM_FRAME_MAX 8192
 
 /* Checks one report; returns its line count and the largest frame (and its name) seen. */
 static int check_report(const char *path, long bound, long *largest, char *who, size_t whon)

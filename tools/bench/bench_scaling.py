@@ -91,6 +91,12 @@ def text_bytes(obj, fn):
     return sum(sizes[f] for f in seen if f in sizes)
 
 
+def arm_cflags():
+    """codegen/module.mk's ARM_CFLAGS (what make compiles a generated arm with)."""
+    return shlex.split(os.environ.get("ARM_CFLAGS", "-ffunction-sections -fdata-sections "
+                                                    "-fno-var-tracking-assignments"))
+
+
 def build_arm(n, seed, out, cc, cflags, mjlibs):
     """Generate, compile and link arm n (cached); returns its record dict."""
     d = out / ("n%d" % n)
@@ -111,7 +117,7 @@ def build_arm(n, seed, out, cc, cflags, mjlibs):
     gen_s, _ = run_child([sys.executable, "-m", "codegen", str(xml), "--name", name, "--out", str(d), "--quiet"],
                          env=env)
     obj = d / (name + ".o")
-    cmd = ["nice"] + cc + cflags + ["-ffunction-sections", "-I", str(REPO / "core" / "include"), "-I", str(d),
+    cmd = ["nice"] + cc + cflags + arm_cflags() + ["-I", str(REPO / "core" / "include"), "-I", str(d),
                                     "-c", str(d / (name + ".c")), "-o", str(obj)]
     cc_s, rss = run_child(cmd)
     subprocess.run(cc + cflags + ["-I", str(REPO / "core" / "include"), "-I", str(REPO / "tools" / "bench"),

@@ -6,6 +6,10 @@
 #                  codegen's libNAME.a (descriptor NAME_model) and MuJoCo; times
 #                  the generated M, g, Cdq, J(EE), T(EE), dJ(EE), C and the fused
 #                  osc_terms against MuJoCo's sequence on the same model file
+#   bench-scaling  random serial arms of 2..16 joints (issue 15, bench_scaling.py):
+#                  osc_terms vs MuJoCo's sequence per n, text_bytes, the fitted
+#                  exponent, generate + compile time and the compiler's peak RSS;
+#                  arms cached in $(BUILD)/bench/scaling (first run ~2 min)
 #   bench-codegen  the generator itself (one run per arm; the machine is
 #                  shared, so these are wall-clock seconds)
 #   bench-la       armctl_la_* / armctl_rot_* on controller-sized inputs vs
@@ -19,7 +23,7 @@
 
 # scratch output (bench-codegen's generated arms)
 BENCH_DIR       := $(BUILD)/bench
-BENCH_ARM_NAMES  = $(filter onejoint twojoint threejoint ur5 jaco2,$(ARM_NAMES))
+BENCH_ARM_NAMES  = $(filter onejoint twojoint threejoint ur5 jaco2 panda iiwa14,$(ARM_NAMES))
 BENCH_ARM_BINS   = $(foreach a,$(BENCH_ARM_NAMES),$(BIN)/bench_arm_$(a))
 BENCH_BATCHES   ?= 4000
 BENCH_LA_BIN    := $(BIN)/bench_la
@@ -90,6 +94,12 @@ bench-codegen:
 	echo "bench: codegen_shipped_total median_us=$$total p99_us=$$total runs=1 seconds=$$(awk "BEGIN{printf \"%.2f\", $$total/1e6}") engine=$$eng target_seconds=60"
 
 BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
+
+.PHONY: bench-scaling
+bench-scaling:
+	@CC="$(CC)" CFLAGS="$(CSTD) $(CFLAGS_COMMON)" ARM_CFLAGS="$(ARM_CFLAGS)" MUJOCO_LIBS="$(MUJOCO_LIBS)" \
+	  $(PY) tools/bench/bench_scaling.py --out $(BENCH_DIR)/scaling
+BENCH_RUNS += bench-scaling
 
 # ---- armctld (issue 13; bench_daemon.c, inside tests/netns-run) -------------
 #   daemon_state_to_command_udpm (vs lcm_udpm_state_command_rtt of the same run),
