@@ -67,23 +67,22 @@ class Model(Kinematics):
             if not with_derivs:
                 self.fn.pop("dJ", None)
                 self.fn.pop("C", None)
-            used = set(self.fn.values())
             self.v = [sym.Symbol("v_%d" % i) for i in range(self.n)]
-            self.link = LinkDynamics(self, with_derivs and self.fn.get("C") == "link") if "link" in used else None
-            self.wd = WorldDynamics(self) if "world" in used else None
-            self.st = Staged(self) if "staged" in used else None
-            pick = {"link": self.link, "world": self.wd, "staged": self.st and self.st.dyn}
-            self.M = pick[self.fn["M"]].M
-            self.g = pick[self.fn["g"]].g
-            self.Cdq = pick[self.fn["Cdq"]].Cdq
-            self.C = None
-            if with_derivs:
-                self.C = self.link.C if self.fn["C"] == "link" else pick[self.fn["C"]].coriolis()
-            self.Cv = pick[self.fn["Cv"]].cv(self.v)
-            # the straight-line osc_terms: link- or world-frame dynamics, whichever has fewer
-            # operations for this arm (axis-aligned DH arms fold far more in link frames)
+            straight = self.fn["osc_terms"] == "world"
+            if straight or "world" in self.fn.values():
+                self.wd = WorldDynamics(self)
+            else:
+                self.wd = None
+            if straight or "link" in self.fn.values():
+                self.link = LinkDynamics(self, with_derivs and self.fn.get("C") == "link")
+            else:
+                self.link = None
+            # The straight-line osc_terms: link- or world-frame dynamics, whichever has fewer
+            # operations for this arm (axis-aligned DH arms such as ur5, panda, iiwa14 fold far
+            # more in link frames; random axes do not). A long arm that folds that well takes
+            # link-frame M, g, Cdq too (they are then small), instead of the staged ones.
             self.osc_dyn = self.wd
-            if self.fn["osc_terms"] == "world" and self.link is not None:
+            if straight and self.link is not None:
                 def cost(d):
                     ee = self.frames[self.ee_frame]
                     outs = [x for row in d.M for x in row] + list(d.g) + list(d.Cdq) + \
@@ -92,6 +91,18 @@ class Model(Kinematics):
                     return op_count(self.p, outs)
                 if cost(self.link) < cost(self.wd):
                     self.osc_dyn = self.link
+                    if choice is None:
+                        for f in ("M", "g", "Cdq"):
+                            self.fn[f] = "link"
+            self.st = Staged(self) if "staged" in self.fn.values() else None
+            pick = {"link": self.link, "world": self.wd, "staged": self.st and self.st.dyn}
+            self.M = pick[self.fn["M"]].M
+            self.g = pick[self.fn["g"]].g
+            self.Cdq = pick[self.fn["Cdq"]].Cdq
+            self.C = None
+            if with_derivs:
+                self.C = self.link.C if self.fn["C"] == "link" else pick[self.fn["C"]].coriolis()
+            self.Cv = pick[self.fn["Cv"]].cv(self.v)
         self.with_derivs = with_derivs
         self.stages_used = set()
         need = {"T": ["fk"], "J": ["fk"], "dJ": ["fk", "twist"], "M": ["fk", "inertia"], "g": ["fk", "inertia"],

@@ -5,7 +5,10 @@ random axes, offsets, inertias, no side branches, so MuJoCo's model is the
 chain alone; the seed is printed on every line) is generated with
 `python -m codegen` on SymPy (the engine of record) and compiled with
 `cc -O2` (the make flags), both timed (wall) and the compiler's peak RSS
-taken from os.wait4 of that one child (getrusage of the child). Then
+taken from os.wait4 of that one child (getrusage of the child). Wall time is
+what the issue's 10 s limit is about; on this shared machine a niced cc's wall
+time is mostly waiting, so each child's CPU time (user + system) is printed
+too, with the 1-minute load average at the time. Then
 tools/bench/bench_arms.c, linked with the arm, times the fused osc_terms
 against MuJoCo 2.2's sequence on the same MJCF in alternating batches (its
 own line format; this script renames the lines per n).
@@ -14,9 +17,10 @@ Prints per n:
   bench: osc_terms_n<N> median_us=.. p99_us=.. vs=mujoco_sequence ratio=R text_bytes=B seed=S
   bench: <fn>_n<N> median_us=.. p99_us=.. seed=S              (M, g, Cdq, C, Cv, J_EE, T_EE, dJ_EE)
   bench: codegen_n<N> median_us=.. p99_us=.. gen_s=.. cc_s=.. cc_rss_mb=.. c_bytes=.. engine=sympy seed=S
-and the least-squares exponents of time and text size against n (n >= 4),
-the largest step ratio t(n+1)/t(n) over the work growth ((n+1)/n)^2, and
-the load average. text_bytes = the size of NAME_osc_terms in the object plus
+and the least-squares exponents of osc_terms' and MuJoCo's time against n
+(n >= 4), the largest step ratio t(n+1)/t(n) over the work growth
+((n+1)/n)^2 (1 = no cliff), the largest text_bytes for n <= 8, and the load
+average. text_bytes = the size of NAME_osc_terms in the object plus
 every function it calls there (its relocations, transitively): the code one
 call can execute.
 
@@ -48,7 +52,7 @@ FNS = ("M", "g", "Cdq", "Cv", "C", "J_EE", "T_EE", "dJ_EE")
 
 
 def run_child(cmd, env=None):
-    """(wall seconds, peak RSS MB) of one child process; raises on failure."""
+    """(wall seconds, peak RSS MB, CPU seconds user + system) of one child process; raises on failure."""
     t0 = time.time()
     pr = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     _, status, ru = os.wait4(pr.pid, 0)
@@ -58,7 +62,7 @@ def run_child(cmd, env=None):
     if pr.returncode != 0:
         sys.stderr.write(err.decode() + out.decode())
         raise SystemExit("bench_scaling: %s failed (%d)" % (cmd[0], pr.returncode))
-    return wall, ru.ru_maxrss / 1024.0
+    return wall, ru.ru_maxrss / 1024.0, ru.ru_utime + ru.ru_stime
 
 
 def text_bytes(obj, fn):
@@ -111,21 +115,21 @@ def build_arm(n, seed, out, cc, cflags, mjlibs):
     binp = d / ("bench_" + name)
     if rec_path.exists() and binp.exists():
         rec = json.loads(rec_path.read_text())
-        if rec.get("key") == key:
+        if rec.get("key") == key and "cc_cpu_s" in rec:
             return rec, xml, binp
     env = dict(os.environ, ARMCTL_SYMBOLIC="sympy")
-    gen_s, _ = run_child([sys.executable, "-m", "codegen", str(xml), "--name", name, "--out", str(d), "--quiet"],
+    gen_s, _, gen_cpu = run_child([sys.executable, "-m", "codegen", str(xml), "--name", name, "--out", str(d), "--quiet"],
                          env=env)
     obj = d / (name + ".o")
     cmd = ["nice"] + cc + cflags + arm_cflags() + ["-I", str(REPO / "core" / "include"), "-I", str(d),
                                     "-c", str(d / (name + ".c")), "-o", str(obj)]
-    cc_s, rss = run_child(cmd)
+    cc_s, rss, cc_cpu = run_child(cmd)
     subprocess.run(cc + cflags + ["-I", str(REPO / "core" / "include"), "-I", str(REPO / "tools" / "bench"),
                                   "-DARM_DESC=%s_model" % name, "-o", str(binp),
                                   str(REPO / "tools" / "bench" / "bench_arms.c"), str(obj)] + mjlibs + ["-lm"],
                    check=True)
-    rec = {"key": key, "gen_s": gen_s, "cc_s": cc_s, "cc_rss_mb": rss,
-           "c_bytes": (d / (name + ".c")).stat().st_size, "text_bytes": text_bytes(str(obj), name + "_osc_terms")}
+    rec = {"key": key, "gen_s": gen_s, "cc_s": cc_s, "cc_rss_mb": rss, "gen_cpu_s": gen_cpu, "cc_cpu_s": cc_cpu,
+           "c_bytes": (d / (name + ".c")).stat().st_size, "loadavg": os.getloadavg()[0], "text_bytes": text_bytes(str(obj), name + "_osc_terms")}
     rec_path.write_text(json.dumps(rec))
     return rec, xml, binp
 
@@ -169,9 +173,10 @@ def main():
             if f in lines:
                 print("bench: %s_n%d median_us=%.4f p99_us=%.4f seed=%d" % (f, n, lines[f][0], lines[f][1], a.seed))
         tot = (rec["gen_s"] + rec["cc_s"]) * 1e6
-        print("bench: codegen_n%d median_us=%.0f p99_us=%.0f runs=1 gen_s=%.2f cc_s=%.2f cc_rss_mb=%.0f c_bytes=%d "
-              "engine=sympy seed=%d target_seconds=10 target_rss_mb=300"
-              % (n, tot, tot, rec["gen_s"], rec["cc_s"], rec["cc_rss_mb"], rec["c_bytes"], a.seed))
+        print("bench: codegen_n%d median_us=%.0f p99_us=%.0f runs=1 gen_s=%.2f cc_s=%.2f gen_cpu_s=%.2f cc_cpu_s=%.2f "
+              "cc_rss_mb=%.0f c_bytes=%d engine=sympy seed=%d target_seconds=10 target_rss_mb=300 loadavg=%.2f"
+              % (n, tot, tot, rec["gen_s"], rec["cc_s"], rec["gen_cpu_s"], rec["cc_cpu_s"], rec["cc_rss_mb"],
+                 rec["c_bytes"], a.seed, rec.get("loadavg", -1)))
         sys.stdout.flush()
         ns.append(n)
         ts.append(med)
@@ -181,10 +186,11 @@ def main():
     if len(big) >= 2:
         pick = lambda v: [v[i] for i in big]  # noqa: E731
         step = max((ts[i + 1] / ts[i]) / ((ns[i + 1] / ns[i]) ** 2) for i in range(len(ns) - 1))
-        print("bench: osc_terms_growth exponent=%.2f mujoco_exponent=%.2f text_exponent=%.2f n=%d..%d "
-              "max_step_over_n2=%.2f target_exponent=2 seed=%d"
-              % (fit(pick(ns), pick(ts)), fit(pick(ns), pick(mts)), fit(pick(ns), pick(sizes)), ns[big[0]], ns[-1],
-                 step, a.seed))
+        small = [sz for n, sz in zip(ns, sizes) if n <= 8]
+        print("bench: osc_terms_growth exponent=%.2f mujoco_exponent=%.2f n=%d..%d max_step_over_n2=%.2f "
+              "text_bytes_max_n_le_8=%d target_exponent=2 target_text_bytes=32768 seed=%d"
+              % (fit(pick(ns), pick(ts)), fit(pick(ns), pick(mts)), ns[big[0]], ns[-1], step,
+                 max(small) if small else 0, a.seed))
     print("bench: scaling_load loadavg=%s" % " ".join("%.2f" % x for x in os.getloadavg()))
 
 
