@@ -160,3 +160,12 @@ BENCH_RUNS += bench-sliding
 bench-twohost: $(BENCH_DAEMON_BIN) $$(ARMCTLD_BIN) $$(ARM_LIBS_SO)
 	@tests/twohost/bench_rtt.sh $(BENCH_DAEMON_BIN) $(ARMCTLD_BIN) 2000
 BENCH_RUNS += bench-twohost
+
+# ---- bench-pinocchio (issue 15, optional, NOT in BENCH_RUNS or make test): armctl's
+# osc_terms vs Pinocchio (PyPI `pin`, in $(BUILD)/pin-venv, made on first use; one
+# C++ program, ~1 min and ~2.4 GB of g++ once) on ur5e's URDF, the MJCF arms and
+# bench-scaling's random serial arms; `vs=pinocchio` lines (bench_pinocchio.py).
+.PHONY: bench-pinocchio
+bench-pinocchio: $$(ARM_LIBS_SO)
+	@CC="$(CC)" CFLAGS="$(CSTD) $(CFLAGS_COMMON)" ARM_CFLAGS="$(ARM_CFLAGS)" \
+	  $(PY) tools/bench/bench_pinocchio.py --build $(BUILD)
