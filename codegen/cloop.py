@@ -70,11 +70,53 @@ static void ${name}_limul_(const double *I, const double *mv, double *F)
     F[5] = I[0] * v[2] - t[2];
 }
 
-/* Forward kinematics, kinematics.py's order: X (12 per body: R row-major, p), Z, A (3 per joint). */
-static void ${name}_lfk_(const double *q, double *X, double *Z, double *A)
+/* World inertia about the origin (m, h, I_O upper) of body constants lm at world pose R (9), p. */
+static void ${name}_linertia_(const double *lm, const double *R, const double *p, double *I)
 {
-    double R[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, p[3] = {0.0, 0.0, 0.0}, R2[9], t[3];
-    int b, j, k;
+    const double m = lm[0], *Ic0 = lm + 4;
+    const double IC[9] = {Ic0[0], Ic0[1], Ic0[2], Ic0[1], Ic0[3], Ic0[4], Ic0[2], Ic0[4], Ic0[5]};
+    double c[3], RI[9];
+    ${name}_lmv_(R, lm + 1, c);
+    c[0] += p[0]; c[1] += p[1]; c[2] += p[2];
+    ${name}_lmm_(R, IC, RI);
+    {   /* I_O = R I_c R^T + m (|c|^2 E - c c^T), upper triangle */
+        const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        const double mc0 = m * c[0], mc1 = m * c[1], mc2 = m * c[2];
+#define ${G}_RIR_(r, s) (RI[3 * (r)] * R[3 * (s)] + RI[3 * (r) + 1] * R[3 * (s) + 1] + RI[3 * (r) + 2] * R[3 * (s) + 2])
+        I[0] = m;
+        I[1] = mc0; I[2] = mc1; I[3] = mc2;
+        I[4] = ${G}_RIR_(0, 0) + m * cc - mc0 * c[0];
+        I[5] = ${G}_RIR_(0, 1) - mc0 * c[1];
+        I[6] = ${G}_RIR_(0, 2) - mc0 * c[2];
+        I[7] = ${G}_RIR_(1, 1) + m * cc - mc1 * c[1];
+        I[8] = ${G}_RIR_(1, 2) - mc1 * c[2];
+        I[9] = ${G}_RIR_(2, 2) + m * cc - mc2 * c[2];
+#undef ${G}_RIR_
+    }
+}
+
+static double ${name}_ldot6_(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
+}
+
+/* One OSC step by loops: as ${name}_osc_terms (which calls it for this arm). One forward
+ * pass over the bodies does FK (kinematics.py's order), the motion axes, twists and bias
+ * accelerations, each body's world inertia and RNEA force, so that the out-of-order core
+ * overlaps one body's inertia and force with the next body's FK (separate passes were
+ * latency-bound on each pass's chain); one backward pass does composites, F_i = Ic_i S_i,
+ * g and C dq; then the n^2 dot products of M. */
+static int ${name}_losc_(const double *q, const double *dq, int frame, const double *offset,
+    double *T, double *J, double *M, double *g, double *cdq)
+{
+    double X[12 * ${G}_NB_], Z[3 * $n], A[3 * $n], S[6 * $n], F[6 * $n];
+    double Ib[10 * ${G}_NB_], Fb[6 * ${G}_NB_];   /* per body: world inertia, RNEA force */
+    double R[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, p[3] = {0.0, 0.0, 0.0}, R2[9], t[3], u[3];
+    double V[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, Ac[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const int dyn = M || g || cdq, vel = cdq != 0;
+    int b, i, j, k;
+    if (frame < 0 || frame >= ${name}_NFRAMES_)
+        return -1;
     for (b = 0; b < ${G}_NB_; ++b) {
         ${name}_lmv_(R, ${name}_lbt_[b], t);
         p[0] += t[0]; p[1] += t[1]; p[2] += t[2];
@@ -83,120 +125,32 @@ static void ${name}_lfk_(const double *q, double *X, double *Z, double *A)
             R[k] = R2[k];
         for (j = ${name}_lbj_[b]; j < ${name}_lbj_[b + 1]; ++j) {
             const double *ax = ${name}_ljx_[j], *jp = ${name}_ljx_[j] + 3;
-            double *z = Z + 3 * j, *a = A + 3 * j;
+            double *z = Z + 3 * j, *a = A + 3 * j, *s = S + 6 * j;
             ${name}_lmv_(R, ax, z);
             ${name}_lmv_(R, jp, a);
             a[0] += p[0]; a[1] += p[1]; a[2] += p[2];
             if (${name}_jtype_[j] == 0) {
-                const double c = cos(q[j] - ${name}_ljr_[j]), s = sin(q[j] - ${name}_ljr_[j]), C = 1.0 - c;
+                const double c = cos(q[j] - ${name}_ljr_[j]), sn = sin(q[j] - ${name}_ljr_[j]), C = 1.0 - c;
                 const double x = ax[0], y = ax[1], w = ax[2];
-                const double Q[9] = {c + x * x * C, x * y * C - w * s, x * w * C + y * s,
-                                     x * y * C + w * s, c + y * y * C, y * w * C - x * s,
-                                     x * w * C - y * s, y * w * C + x * s, c + w * w * C};
+                const double Q[9] = {c + x * x * C, x * y * C - w * sn, x * w * C + y * sn,
+                                     x * y * C + w * sn, c + y * y * C, y * w * C - x * sn,
+                                     x * w * C - y * sn, y * w * C + x * sn, c + w * w * C};
                 ${name}_lmm_(R, Q, R2);
                 for (k = 0; k < 9; ++k)
                     R[k] = R2[k];
                 ${name}_lmv_(R, jp, t);
                 p[0] = a[0] - t[0]; p[1] = a[1] - t[1]; p[2] = a[2] - t[2];
+                s[0] = z[0]; s[1] = z[1]; s[2] = z[2];            /* motion axis (z; a x z) */
+                ${name}_lcross_(a, z, s + 3);
             } else {
                 const double d = q[j] - ${name}_ljr_[j];
                 p[0] += z[0] * d; p[1] += z[1] * d; p[2] += z[2] * d;
+                s[0] = s[1] = s[2] = 0.0;                         /* (0; z) */
+                s[3] = z[0]; s[4] = z[1]; s[5] = z[2];
             }
-        }
-        for (k = 0; k < 9; ++k)
-            X[12 * b + k] = R[k];
-        X[12 * b + 9] = p[0]; X[12 * b + 10] = p[1]; X[12 * b + 11] = p[2];
-    }
-}
-
-/* One OSC step by loops: as ${name}_osc_terms (which calls it for this arm). */
-static int ${name}_losc_(const double *q, const double *dq, int frame, const double *offset,
-    double *T, double *J, double *M, double *g, double *cdq)
-{
-    double X[12 * ${G}_NB_], Z[3 * $n], A[3 * $n], S[6 * $n], F[6 * $n];
-    double Ib[10 * ${G}_NB_], Ic[10 * ${G}_NB_];   /* per body: own and composite world inertia */
-    int jb[$n];                                     /* body of each joint */
-    int b, i, j, k, moving[${G}_NB_];
-    if (frame < 0 || frame >= ${name}_NFRAMES_)
-        return -1;
-    ${name}_lfk_(q, X, Z, A);
-    for (b = 0; b < ${G}_NB_; ++b) {
-        moving[b] = ${name}_lbm_[b][0] != 0.0;
-        for (j = ${name}_lbj_[b]; j < ${name}_lbj_[b + 1]; ++j)
-            jb[j] = b;
-    }
-    for (j = 0; j < $n; ++j) {   /* motion axes (w; v at the world origin) */
-        const double *z = Z + 3 * j;
-        if (${name}_jtype_[j] == 0) {
-            S[6 * j] = z[0]; S[6 * j + 1] = z[1]; S[6 * j + 2] = z[2];
-            ${name}_lcross_(A + 3 * j, z, S + 6 * j + 3);
-        } else {
-            S[6 * j] = S[6 * j + 1] = S[6 * j + 2] = 0.0;
-            S[6 * j + 3] = z[0]; S[6 * j + 4] = z[1]; S[6 * j + 5] = z[2];
-        }
-    }
-    if (M || g || cdq) {
-        for (b = 0; b < ${G}_NB_; ++b) {   /* world inertia about the origin */
-            const double *lm = ${name}_lbm_[b], *R = X + 12 * b, *Ic0 = lm + 4;
-            double *I = Ib + 10 * b, c[3], IC[9], RI[9];
-            const double m = lm[0];
-            if (!moving[b]) {
-                for (k = 0; k < 10; ++k)
-                    I[k] = 0.0;
-                continue;
-            }
-            IC[0] = Ic0[0]; IC[1] = Ic0[1]; IC[2] = Ic0[2];
-            IC[3] = Ic0[1]; IC[4] = Ic0[3]; IC[5] = Ic0[4];
-            IC[6] = Ic0[2]; IC[7] = Ic0[4]; IC[8] = Ic0[5];
-            ${name}_lmv_(R, lm + 1, c);
-            c[0] += R[9]; c[1] += R[10]; c[2] += R[11];
-            ${name}_lmm_(R, IC, RI);
-            {   /* I_O = R I_c R^T + m (|c|^2 E - c c^T), upper triangle */
-                const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-                const double mc0 = m * c[0], mc1 = m * c[1], mc2 = m * c[2];
-#define ${G}_RIR_(r, s) (RI[3 * (r)] * R[3 * (s)] + RI[3 * (r) + 1] * R[3 * (s) + 1] + RI[3 * (r) + 2] * R[3 * (s) + 2])
-                I[0] = m;
-                I[1] = mc0; I[2] = mc1; I[3] = mc2;
-                I[4] = ${G}_RIR_(0, 0) + m * cc - mc0 * c[0];
-                I[5] = ${G}_RIR_(0, 1) - mc0 * c[1];
-                I[6] = ${G}_RIR_(0, 2) - mc0 * c[2];
-                I[7] = ${G}_RIR_(1, 1) + m * cc - mc1 * c[1];
-                I[8] = ${G}_RIR_(1, 2) - mc1 * c[2];
-                I[9] = ${G}_RIR_(2, 2) + m * cc - mc2 * c[2];
-#undef ${G}_RIR_
-            }
-        }
-        for (b = ${G}_NB_ - 1; b >= 0; --b)   /* composites from the tip */
-            for (k = 0; k < 10; ++k)
-                Ic[10 * b + k] = Ib[10 * b + k] + (b + 1 < ${G}_NB_ ? Ic[10 * (b + 1) + k] : 0.0);
-    }
-    if (M) {
-        for (i = 0; i < $n; ++i) {
-            ${name}_limul_(Ic + 10 * jb[i], S + 6 * i, F + 6 * i);
-            for (j = 0; j <= i; ++j) {
-                const double *s = S + 6 * j, *f = F + 6 * i;
-                M[$n * i + j] = M[$n * j + i] = s[0] * f[0] + s[1] * f[1] + s[2] * f[2] + s[3] * f[3] + s[4] * f[4] + s[5] * f[5];
-            }
-        }
-    }
-    if (g) {
-        for (i = 0; i < $n; ++i) {
-            const double *I = Ic + 10 * jb[i], *s = S + 6 * i, *gv = ${name}_lg_;
-            double W[6];
-            ${name}_lcross_(I + 1, gv, W);
-            W[3] = I[0] * gv[0]; W[4] = I[0] * gv[1]; W[5] = I[0] * gv[2];
-            g[i] = -(s[0] * W[0] + s[1] * W[1] + s[2] * W[2] + s[3] * W[3] + s[4] * W[4] + s[5] * W[5]);
-        }
-    }
-    if (cdq) {   /* RNEA, q'' = 0, no gravity: body twists V, bias accelerations Ac, forces Fb */
-        double V[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, Ac[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        double Fb[6 * ${G}_NB_], f[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        for (b = 0; b < ${G}_NB_; ++b) {
-            double Iv[6], Ia[6], t[3], u[3];
-            for (j = ${name}_lbj_[b]; j < ${name}_lbj_[b + 1]; ++j) {
-                const double *s = S + 6 * j;
+            if (vel) {   /* bias acceleration += (V x S) dq, V += S dq */
                 double sd[6];
-                ${name}_lcross_(V, s, sd);                /* V x S (motion cross product) */
+                ${name}_lcross_(V, s, sd);
                 ${name}_lcross_(V, s + 3, t);
                 ${name}_lcross_(V + 3, s, u);
                 sd[3] = t[0] + u[0]; sd[4] = t[1] + u[1]; sd[5] = t[2] + u[2];
@@ -205,28 +159,60 @@ static int ${name}_losc_(const double *q, const double *dq, int frame, const dou
                     V[k] += s[k] * dq[j];
                 }
             }
-            if (!moving[b]) {
-                for (k = 0; k < 6; ++k)
-                    Fb[6 * b + k] = 0.0;
-                continue;
-            }
+        }
+        for (k = 0; k < 9; ++k)
+            X[12 * b + k] = R[k];
+        X[12 * b + 9] = p[0]; X[12 * b + 10] = p[1]; X[12 * b + 11] = p[2];
+        if (!dyn)
+            continue;
+        if (${name}_lbm_[b][0] == 0.0) {   /* world-fixed or massless */
+            for (k = 0; k < 10; ++k)
+                Ib[10 * b + k] = 0.0;
+            for (k = 0; k < 6; ++k)
+                Fb[6 * b + k] = 0.0;
+            continue;
+        }
+        ${name}_linertia_(${name}_lbm_[b], R, p, Ib + 10 * b);
+        if (vel) {   /* RNEA force I Ac + V x* (I V) */
+            double Iv[6], Ia[6];
+            double *fb = Fb + 6 * b;
             ${name}_limul_(Ib + 10 * b, Ac, Ia);
             ${name}_limul_(Ib + 10 * b, V, Iv);
-            ${name}_lcross_(V, Iv, t);                    /* V x* (I V) */
+            ${name}_lcross_(V, Iv, t);
             ${name}_lcross_(V + 3, Iv + 3, u);
-            Fb[6 * b] = Ia[0] + t[0] + u[0]; Fb[6 * b + 1] = Ia[1] + t[1] + u[1]; Fb[6 * b + 2] = Ia[2] + t[2] + u[2];
+            fb[0] = Ia[0] + t[0] + u[0]; fb[1] = Ia[1] + t[1] + u[1]; fb[2] = Ia[2] + t[2] + u[2];
             ${name}_lcross_(V, Iv + 3, t);
-            Fb[6 * b + 3] = Ia[3] + t[0]; Fb[6 * b + 4] = Ia[4] + t[1]; Fb[6 * b + 5] = Ia[5] + t[2];
+            fb[3] = Ia[3] + t[0]; fb[4] = Ia[4] + t[1]; fb[5] = Ia[5] + t[2];
         }
+    }
+    if (dyn) {   /* backward: composites Icb, RNEA sum f; F_i, g_i, cdq_i of each joint */
+        double Icb[10] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        double f[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        const double *gv = ${name}_lg_;
         for (b = ${G}_NB_ - 1; b >= 0; --b) {
-            for (k = 0; k < 6; ++k)
-                f[k] += Fb[6 * b + k];
+            double W[6];
+            for (k = 0; k < 10; ++k)
+                Icb[k] += Ib[10 * b + k];
+            if (vel)
+                for (k = 0; k < 6; ++k)
+                    f[k] += Fb[6 * b + k];
+            ${name}_lcross_(Icb + 1, gv, W);
+            W[3] = Icb[0] * gv[0]; W[4] = Icb[0] * gv[1]; W[5] = Icb[0] * gv[2];
             for (j = ${name}_lbj_[b]; j < ${name}_lbj_[b + 1]; ++j) {
                 const double *s = S + 6 * j;
-                cdq[j] = s[0] * f[0] + s[1] * f[1] + s[2] * f[2] + s[3] * f[3] + s[4] * f[4] + s[5] * f[5];
+                if (M)
+                    ${name}_limul_(Icb, s, F + 6 * j);
+                if (g)
+                    g[j] = -${name}_ldot6_(s, W);
+                if (cdq)
+                    cdq[j] = ${name}_ldot6_(s, f);
             }
         }
     }
+    if (M)
+        for (i = 0; i < $n; ++i)
+            for (j = 0; j <= i; ++j)
+                M[$n * i + j] = M[$n * j + i] = ${name}_ldot6_(S + 6 * j, F + 6 * i);
     if (T || J) {
         double Tf[16];
         ${name}_frame_T_(X, A, frame, Tf);
@@ -234,8 +220,8 @@ static int ${name}_losc_(const double *q, const double *dq, int frame, const dou
             for (k = 0; k < 16; ++k)
                 T[k] = Tf[k];
         if (J) {
-            const double p[3] = {Tf[3], Tf[7], Tf[11]};
-            ${name}_jac_(Z, A, p, ${name}_fnj_[frame], J);
+            const double pt[3] = {Tf[3], Tf[7], Tf[11]};
+            ${name}_jac_(Z, A, pt, ${name}_fnj_[frame], J);
             if (offset) {
                 double r[3];
                 for (i = 0; i < 3; ++i)

@@ -32,7 +32,7 @@ from .world import WorldDynamics
 
 FUNCTIONS = ("T", "J", "dJ", "M", "g", "Cdq", "C", "Cv", "osc_terms")
 STAGED_FROM = 7    # joints: at and above, every function but osc_terms is staged
-LOOP_FROM = 11     # joints: at and above, osc_terms is cloop.py's loops (tools/bench/README.md)
+LOOP_FROM = 10     # joints: at and above, osc_terms is cloop.py's loops (tools/bench/README.md)
 
 
 def op_count(prog, exprs):
