@@ -291,8 +291,10 @@ class Emitter(StagedEmit):
     def _emit(self, progress):
         m = self.m
         c = ctemplate.source_head(self.name, VERSION, ctext(self.source), self.sha, [j.kind for j in m.arm.joints])
-        c += self.frame_table() + self.stage_helpers()
         fn = m.fn
+        if "staged" in (fn.get("T"), fn.get("J"), fn.get("dJ")) or fn["osc_terms"] == "loop":
+            c += self.frame_table()     # (static: emitted only where a function uses it)
+        c += self.stage_helpers()
 
         def dyn(name, arr, outs, params):
             if fn[name] == "staged":
@@ -485,15 +487,12 @@ class Emitter(StagedEmit):
         L += ["    if (g) {"] + self.assign("g", wd.g, "        ") + ["    }"]
         _, d2 = self.block(wd.Cdq, "        ", idx)
         L += ["    if (cdq) {"] + d2 + self.assign("cdq", wd.Cdq, "        ") + ["    }"]
-        fi = m.ee_frame
-        To = self.frame_T(fi)
-        Jo = self.flatten(m.jacobian(fi))
-        idx2, d3 = self.block(To + Jo, "        ", idx)
-        L += ["    if ((T || J) && frame == %d) { /* %s, folded */" % (fi, ctext(m.frames[fi][0]))] + d3
-        L += ["        if (T) {"] + self.assign("T", To, "            ") + ["        }"]
-        L += ["        if (J) {"] + self.assign("J", Jo, "            ")
-        L += ["            if (offset) {"] + self.rvec(fi, "                ")
-        L += ["                %s_shift_(J, r);" % N, "            }", "        }", "    } else if (T || J) {"]
+        # T and J equal the separate T and J bit for bit (the controllers' oracle tests
+        # compare a C OSC, which uses osc_terms, with one built on J): chain T/J (short arms):
+        # the same per-frame expressions; staged T/J: the same FK values and frame table.
+        if m.fn.get("T") == "chain":
+            return self.void_unused(L + self.osc_frames_chain(idx))
+        L += ["    if (T || J) {"]
         L += ["        double Z[%d], A[%d], X[%d], Tf[16];" % (3 * n, 3 * n, 12 * nb)]
         za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
         xs = [x for bi in range(nb) for x in self.base_fk(bi)]
@@ -514,6 +513,35 @@ class Emitter(StagedEmit):
               "                %s_shift_(J, r);" % N, "            }", "        }", "    }",
               "    return 0;", "}", ""]
         return self.void_unused(L)
+
+    def osc_frames_chain(self, idx):
+        """osc_terms' T and J with one block per frame, as the chain T and J compute them."""
+        m, N, n, nf = self.m, self.name, self.m.n, len(self.m.frames)
+        L = ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
+        za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
+        idxz, dz = self.block(za, "        ", idx)
+        L += dz
+        idx = sorted(set(idx) | set(idxz))
+        for j in range(n):
+            L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+            L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
+        for fi in range(nf):
+            To = self.frame_T(fi)
+            ee = fi == m.ee_frame
+            Jo = self.flatten(m.jacobian(fi)) if ee else []
+            _, d3 = self.block(To + Jo, "            ", idx)
+            L.append("        if (frame == %d) { /* %s */" % (fi, ctext(m.frames[fi][0])))
+            L += d3
+            L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
+            L += ["            if (J) {"]
+            if ee:
+                L += self.assign("J", Jo, "                ")
+            else:
+                L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
+                      "                %s_jac_(Z, A, p, %d, J);" % (N, self.nj_of(fi))]
+            L += ["                if (offset) {"] + self.rvec(fi, "                    ")
+            L += ["                    %s_shift_(J, r);" % N, "                }", "            }", "        }"]
+        return L + ["    }", "    return 0;", "}", ""]
 
     def descriptor(self):
         m, N, arm = self.m, self.name, self.m.arm

@@ -12,6 +12,7 @@ from .program import ZERO, Program, VOps, crm, nmat, num, nvec, rot, snapf
 from .rotations import quat2mat
 
 EYE = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+FOLD_FROM = 7   # joints: from here a body's constant rotation is folded into its first hinge
 
 
 def _snapm(R):
@@ -42,6 +43,9 @@ class Kinematics:
         self.frame_joint = []              # per frame: joint index for anchor frames, else None
         self.frame_local = []              # per frame: numeric (R, p) in its body's frame (anchors: identity)
         k = 0
+        # Arms of up to 6 joints keep the original FK arithmetic bit for bit (their T, J, M...
+        # are what the controllers' oracle tests were tuned on); longer ones fold (FOLD_FROM).
+        fold = n >= FOLD_FROM
         for bi, b in enumerate(arm.bodies):
             # The body's own constant pose (Cq, t) is applied lazily: a first hinge folds it
             # into its rotation (R Cq rot(axis) = R G, G's entries numeric + numeric c + numeric s),
@@ -50,7 +54,7 @@ class Kinematics:
             t = np.array(b.pos, dtype=float)
             pending = True
             for j in b.joints:
-                if pending and j.kind == "hinge":
+                if pending and j.kind == "hinge" and fold:
                     ax, jp = np.array(j.axis, dtype=float), np.array(j.pos, dtype=float)
                     z = V.mv(R, nvec(Cq @ ax))
                     a = V.add(pw, V.mv(R, nvec(t + Cq @ jp)))

@@ -132,7 +132,7 @@ def test_step_reaches_only_core_arm_libm_and_memory_functions(image):
             "armctl_null_generate", "armctl_path_next"} <= set(roots)
     reach, targets = cg.step_reach(image, ARM)
     # the arm's functions come from the descriptor's pointers, added explicitly
-    assert targets == {f"{ARM}_{f}" for f in ("T", "J", "dJ", "M", "g", "C", "Cdq", "osc_terms")}
+    assert targets == {f"{ARM}_{f}" for f in ("T", "J", "dJ", "M", "g", "C", "Cdq", "Cv", "osc_terms")}
     nm = subprocess.run(["arm-none-eabi-nm", "--defined-only", "-g", str(EMB / "arms" / ARM / f"{ARM}.o")],
                         capture_output=True, text=True, check=True).stdout
     assert targets == {l.split()[2] for l in nm.splitlines() if l.split()[1] == "T"}
