@@ -492,7 +492,7 @@ class Emitter(StagedEmit):
         # the same per-frame expressions; staged T/J: the same FK values and frame table.
         if m.fn.get("T") == "chain":
             return self.void_unused(L + self.osc_frames_chain(idx))
-        L += ["    if (T || J) {"]
+        L += self.ee_block(idx, "    ", "(T || J) && ", True, True) + ["    else if (T || J) {"]
         L += ["        double Z[%d], A[%d], X[%d], Tf[16];" % (3 * n, 3 * n, 12 * nb)]
         za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
         xs = [x for bi in range(nb) for x in self.base_fk(bi)]
@@ -513,6 +513,25 @@ class Emitter(StagedEmit):
               "                %s_shift_(J, r);" % N, "            }", "        }", "    }",
               "    return 0;", "}", ""]
         return self.void_unused(L)
+
+    def ee_block(self, idx, ind, cond, want_T, want_J):
+        """The EE's T and/or J folded from the kinematics (the staged T and J print the same
+        block, so they and osc_terms agree bit for bit): `if (<cond>frame == EE) { ... }`."""
+        m, N = self.m, self.name
+        fi = m.ee_frame
+        To = self.frame_T(fi) if want_T else []
+        Jo = self.flatten(m.jacobian(fi)) if want_J else []
+        Ro = self.frame_R(fi) if want_J and not want_T else []   # the offset's rotation
+        _, d = self.block(To + Jo + Ro, ind + "    ", idx)
+        L = ["%sif (%sframe == %d) { /* %s, folded */" % (ind, cond, fi, ctext(m.frames[fi][0]))] + d
+        i2, i3, i4 = ind + "    ", ind + "        ", ind + "            "
+        if want_T:
+            L += ["%sif (T) {" % i2] + self.assign("T", To, i3) + ["%s}" % i2]
+        if want_J:
+            L += ["%sif (J) {" % i2] + self.assign("J", Jo, i3)
+            L += ["%sif (offset) {" % i3] + self.rvec(fi, i4) + ["%s%s_shift_(J, r);" % (i4, N), "%s}" % i3,
+                                                                 "%s}" % i2]
+        return L + ["%s}" % ind]
 
     def osc_frames_chain(self, idx):
         """osc_terms' T and J with one block per frame, as the chain T and J compute them."""

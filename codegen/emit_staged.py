@@ -84,16 +84,18 @@ class StagedEmit:
         return ["    if (frame < 0 || frame >= %d)" % len(self.m.frames), "        return -1;"]
 
     def st_T(self):
-        L = self.head("T") + ["{", "    double w[%d];" % self.st_end("fk")] + self._bad()
+        L = self.head("T") + ["{", "    double w[%d];" % self.st_end("fk"), "    (void)q;"] + self._bad()
+        L += self.ee_block((), "    ", "", True, False)[:-1] + ["        return 0;", "    }"]
         L += self.st_calls(["fk"]) + self._st_frame("    ", "T") + ["    return 0;", "}", ""]
-        return L
+        return self.void_unused(L)
 
     def st_J(self):
-        L = self.head("J") + ["{", "    double w[%d], Tf[16];" % self.st_end("fk")] + self._bad()
+        L = self.head("J") + ["{", "    double w[%d], Tf[16];" % self.st_end("fk"), "    (void)q;"] + self._bad()
+        L += self.ee_block((), "    ", "", False, True)[:-1] + ["        return 0;", "    }"]
         L += self.st_calls(["fk"]) + self._st_frame("    ")
         L += ["    {", "        const double p[3] = {Tf[3], Tf[7], Tf[11]};"] + self._st_jac("        ", "J")
         L += ["    }", "    if (offset) {"] + self._r_from("        ") + ["        %s_shift_(J, r);" % self.name, "    }"]
-        return L + ["    return 0;", "}", ""]
+        return self.void_unused(L + ["    return 0;", "}", ""])
 
     def st_dJ(self):
         N, n = self.name, self.m.n
