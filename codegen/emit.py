@@ -13,8 +13,9 @@ import sys
 import textwrap
 import time
 
-from . import ctemplate
+from . import cloop, ctemplate
 from . import symbolic as sym
+from .emit_staged import StagedEmit
 
 
 VERSION = "armctl-codegen 1.0"
@@ -63,6 +64,10 @@ class Printer:
             return "dq[%s]" % n[3:]
         if n.startswith("o_"):
             return "offset[%s]" % n[2:]
+        if n.startswith("v_"):
+            return "v[%s]" % n[2:]
+        if n.startswith("w_"):
+            return "w[%s]" % n[2:]
         return n
 
     def __call__(self, e):
@@ -165,7 +170,7 @@ class Printer:
         return (False, self.atom(e))
 
 
-class Emitter:
+class Emitter(StagedEmit):
     def __init__(self, model, name, source, sha, lumped_note, key=None):
         self.key = key or sha
         self.m = model
@@ -198,6 +203,8 @@ class Emitter:
             ("Cdq", "void", [q, dq, "double *c /* %d */" % n],
              ["Coriolis and centripetal torque C(q, dq) dq at joint velocities dq (rad/s, m/s),",
               "= MuJoCo's qfrc_bias(q, dq) - g(q)."]),
+            ("Cv", "void", [q, dq, "const double *v /* %d */" % n, "double *cv /* %d */" % n],
+             ["C(q, dq) v for any v (%d), without forming C: O(n) work; Cv(q, dq, dq) = Cdq." % n]),
         ]
         if self.m.with_derivs:
             fns += [
@@ -284,26 +291,54 @@ class Emitter:
     def _emit(self, progress):
         m = self.m
         c = ctemplate.source_head(self.name, VERSION, ctext(self.source), self.sha, [j.kind for j in m.arm.joints])
-        # Order matters: dJ adds temporaries to the shared Program as it goes.
-        parts = [("T", self.gen_T), ("J", self.gen_J),
-                 ("M", lambda: self.simple("M", "M", self.flatten(m.M), ["q"])),
-                 ("g", lambda: self.simple("g", "g", m.g, ["q"])),
-                 ("Cdq", lambda: self.simple("Cdq", "c", m.Cdq, ["q", "dq"]))]
+        fn = m.fn
+        if "staged" in (fn.get("T"), fn.get("J"), fn.get("dJ")) or fn["osc_terms"] == "loop":
+            c += self.frame_table()     # (static: emitted only where a function uses it)
+        c += self.stage_helpers()
+
+        def dyn(name, arr, outs, params):
+            if fn[name] == "staged":
+                return lambda: self.st_simple(name, arr, outs, params, m.stages_of[name])
+            return lambda: self.simple(name, arr, outs, params)
+
+        # Order matters: the chain dJ adds temporaries to the shared Program as it goes.
+        parts = [("T", self.st_T if fn["T"] == "staged" else self.gen_T),
+                 ("J", self.st_J if fn["J"] == "staged" else self.gen_J),
+                 ("M", dyn("M", "M", self.flatten(m.M), ["q"])),
+                 ("g", dyn("g", "g", m.g, ["q"])),
+                 ("Cdq", dyn("Cdq", "c", m.Cdq, ["q", "dq"])),
+                 ("Cv", dyn("Cv", "cv", m.Cv, ["q", "dq", "v"]))]
         if m.with_derivs:
-            parts += [("dJ", self.gen_dJ), ("C", lambda: self.simple("C", "C", self.flatten(m.C), ["q", "dq"]))]
-        parts.append(("osc_terms", self.gen_osc))
-        for label, fn in parts:
+            parts += [("dJ", self.st_dJ if fn["dJ"] == "staged" else self.gen_dJ),
+                      ("C", dyn("C", "C", self.flatten(m.C), ["q", "dq"]))]
+        osc = {"staged": self.st_osc, "world": self.gen_osc, "loop": self.loop_osc}[fn["osc_terms"]]
+        parts.append(("osc_terms", osc))
+        for label, f in parts:
             t0 = time.time()
-            c += fn()
+            c += f()
             if progress:
-                sys.stderr.write("codegen: %s %-10s %6.2f s\n" % (self.name, label, time.time() - t0))
+                sys.stderr.write("codegen: %s %-10s %6.2f s (%s)\n" % (self.name, label, time.time() - t0, fn[label]))
         c += self.descriptor()
         return "\n".join(c) + "\n", self.header()
+
+    def loop_osc(self):
+        """osc_terms as compact loops over constant tables (cloop.py)."""
+        N = self.name
+        L = cloop.loop_source(N, self.m.arm, len(self.m.frames), fnum)
+        return L + self.head("osc_terms") + ["{", "    return %s_losc_(q, dq, frame, offset, T, J, M, g, cdq);" % N,
+                                             "}", ""]
+
+    @staticmethod
+    def zero_one():
+        return sym.Integer(0), sym.Integer(1)
 
     def rvec(self, fi, ind):
         """r = R offset, the offset in world axes; constant 0 and +-1 entries folded
         (the C compiler may not fold 0.0 * x itself: x could be Inf or NaN)."""
-        R = self.frame_R(fi)
+        return self.rvec_of(self.frame_R(fi), ind)
+
+    def rvec_of(self, R, ind):
+        """rvec for a rotation given as 9 expressions (row-major)."""
         out = ["%sdouble r[3];" % ind]
         for i in range(3):
             terms = []
@@ -422,19 +457,86 @@ class Emitter:
         _, d = self.block(outs, "    ")
         return L + d + self.assign(arr, outs, "    ") + ["}", ""]
 
+    def frame_table(self):
+        """Static tables and the helper osc_terms uses for frames other than EE: each frame is
+        its body's world transform (X, 12 per chain body) times a constant offset, an anchor
+        frame takes its position from A (MuJoCo's xanchor, before its own joint acts)."""
+        m, N, nf = self.m, self.name, len(self.m.frames)
+        body, joint, off, nj = [], [], [], []
+        for fi, f in enumerate(m.frames):
+            bi = f[2]
+            body.append(str(bi))
+            jf = m.frame_joint[fi]
+            joint.append(str(-1 if jf is None else jf))
+            nj.append(str(self.nj_of(fi)))
+            Rl, pl = m.frame_local[fi]
+            off.append(", ".join(fnum(x) for x in [v for row in Rl for v in row] + list(pl)))
+        return ctemplate.frame_table(N, nf, body, joint, nj, off)
+
     def gen_osc(self):
         m, N, n, nf = self.m, self.name, self.m.n, len(self.m.frames)
+        nb = len(m.arm.bodies)
         L = self.head("osc_terms") + ["{", "    (void)q;", "    (void)dq;",
              "    if (frame < 0 || frame >= %d)" % nf, "        return -1;"]
-        Mflat = self.flatten(m.M)
-        base = Mflat + list(m.g)
+        wd = m.osc_dyn   # link- or world-frame, whichever is cheaper for this arm (gen.py)
+        Mflat = self.flatten(wd.M)
+        base = Mflat + list(wd.g)
         idx, d = self.block(base, "    ")
         L += d
         L += ["    if (M) {"] + self.assign("M", Mflat, "        ") + ["    }"]
-        L += ["    if (g) {"] + self.assign("g", m.g, "        ") + ["    }"]
-        _, d2 = self.block(m.Cdq, "        ", idx)
-        L += ["    if (cdq) {"] + d2 + self.assign("cdq", m.Cdq, "        ") + ["    }"]
-        L += ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
+        L += ["    if (g) {"] + self.assign("g", wd.g, "        ") + ["    }"]
+        _, d2 = self.block(wd.Cdq, "        ", idx)
+        L += ["    if (cdq) {"] + d2 + self.assign("cdq", wd.Cdq, "        ") + ["    }"]
+        # T and J equal the separate T and J bit for bit (the controllers' oracle tests
+        # compare a C OSC, which uses osc_terms, with one built on J): chain T/J (short arms):
+        # the same per-frame expressions; staged T/J: the same FK values and frame table.
+        if m.fn.get("T") == "chain":
+            return self.void_unused(L + self.osc_frames_chain(idx))
+        L += self.ee_block(idx, "    ", "(T || J) && ", True, True) + ["    else if (T || J) {"]
+        L += ["        double Z[%d], A[%d], X[%d], Tf[16];" % (3 * n, 3 * n, 12 * nb)]
+        za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
+        xs = [x for bi in range(nb) for x in self.base_fk(bi)]
+        _, dz = self.block(za + xs, "        ", idx)
+        L += dz
+        for j in range(n):
+            L += ["        Z[%d] = %s;" % (3 * j + r, self.pr(m.jz[j][r])) for r in range(3)]
+            L += ["        A[%d] = %s;" % (3 * j + r, self.pr(m.ja[j][r])) for r in range(3)]
+        L += ["        X[%d] = %s;" % (k, self.pr(x)) for k, x in enumerate(xs)]
+        L += ["        %s_frame_T_(X, A, frame, Tf);" % N,
+              "        if (T) {", "            int k;", "            for (k = 0; k < 16; ++k)",
+              "                T[k] = Tf[k];", "        }",
+              "        if (J) {", "            const double p[3] = {Tf[3], Tf[7], Tf[11]};",
+              "            %s_jac_(Z, A, p, %s_fnj_[frame], J);" % (N, N),
+              "            if (offset) {", "                double r[3];", "                int i;",
+              "                for (i = 0; i < 3; ++i)",
+              "                    r[i] = Tf[4 * i] * offset[0] + Tf[4 * i + 1] * offset[1] + Tf[4 * i + 2] * offset[2];",
+              "                %s_shift_(J, r);" % N, "            }", "        }", "    }",
+              "    return 0;", "}", ""]
+        return self.void_unused(L)
+
+    def ee_block(self, idx, ind, cond, want_T, want_J):
+        """The EE's T and/or J folded from the kinematics (the staged T and J print the same
+        block, so they and osc_terms agree bit for bit): `if (<cond>frame == EE) { ... }`."""
+        m, N = self.m, self.name
+        fi = m.ee_frame
+        To = self.frame_T(fi) if want_T else []
+        Jo = self.flatten(m.jacobian(fi)) if want_J else []
+        Ro = self.frame_R(fi) if want_J and not want_T else []   # the offset's rotation
+        _, d = self.block(To + Jo + Ro, ind + "    ", idx)
+        L = ["%sif (%sframe == %d) { /* %s, folded */" % (ind, cond, fi, ctext(m.frames[fi][0]))] + d
+        i2, i3, i4 = ind + "    ", ind + "        ", ind + "            "
+        if want_T:
+            L += ["%sif (T) {" % i2] + self.assign("T", To, i3) + ["%s}" % i2]
+        if want_J:
+            L += ["%sif (J) {" % i2] + self.assign("J", Jo, i3)
+            L += ["%sif (offset) {" % i3] + self.rvec(fi, i4) + ["%s%s_shift_(J, r);" % (i4, N), "%s}" % i3,
+                                                                 "%s}" % i2]
+        return L + ["%s}" % ind]
+
+    def osc_frames_chain(self, idx):
+        """osc_terms' T and J with one block per frame, as the chain T and J compute them."""
+        m, N, n, nf = self.m, self.name, self.m.n, len(self.m.frames)
+        L = ["    if (T || J) {", "        double Z[%d] = {0.0}, A[%d] = {0.0};" % (3 * n, 3 * n)]
         za = [x for j in range(n) for x in list(m.jz[j]) + list(m.ja[j])]
         idxz, dz = self.block(za, "        ", idx)
         L += dz
@@ -446,7 +548,7 @@ class Emitter:
             To = self.frame_T(fi)
             ee = fi == m.ee_frame
             Jo = self.flatten(m.jacobian(fi)) if ee else []
-            idx2, d3 = self.block(To + Jo, "            ", idx)
+            _, d3 = self.block(To + Jo, "            ", idx)
             L.append("        if (frame == %d) { /* %s */" % (fi, ctext(m.frames[fi][0])))
             L += d3
             L += ["            if (T) {"] + self.assign("T", To, "                ") + ["            }"]
@@ -457,10 +559,8 @@ class Emitter:
                 L += ["                const double p[3] = {%s};" % ", ".join(self.pr(x) for x in To[3:12:4]),
                       "                %s_jac_(Z, A, p, %d, J);" % (N, self.nj_of(fi))]
             L += ["                if (offset) {"] + self.rvec(fi, "                    ")
-            L += ["                    %s_shift_(J, r);" % N, "                }", "            }"]
-            L += ["        }"]
-        L += ["    }", "    return 0;", "}", ""]
-        return self.void_unused(L)
+            L += ["                    %s_shift_(J, r);" % N, "                }", "            }", "        }"]
+        return L + ["    }", "    return 0;", "}", ""]
 
     def descriptor(self):
         m, N, arm = self.m, self.name, self.m.arm
@@ -497,8 +597,8 @@ class Emitter:
              "    .q_rest = %s_q_rest_, .armature = %s_armature_, .damping = %s_damping_," % (N, N, N),
              "    .gravity = {%s}," % ", ".join(fnum(x) for x in arm.gravity),
              "    .T = %s_T, .J = %s_J, .dJ = %s," % (N, N, (N + "_dJ") if m.with_derivs else "0"),
-             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq," % (
-                 N, N, (N + "_C") if m.with_derivs else "0", N),
+             "    .M = %s_M, .g = %s_g, .C = %s, .Cdq = %s_Cdq, .Cv = %s_Cv," % (
+                 N, N, (N + "_C") if m.with_derivs else "0", N, N),
              "    .osc_terms = %s_osc_terms" % N,
              "};", ""]
         return L

@@ -6,6 +6,10 @@
 #                  codegen's libNAME.a (descriptor NAME_model) and MuJoCo; times
 #                  the generated M, g, Cdq, J(EE), T(EE), dJ(EE), C and the fused
 #                  osc_terms against MuJoCo's sequence on the same model file
+#   bench-scaling  random serial arms of 2..16 joints (issue 15, bench_scaling.py):
+#                  osc_terms vs MuJoCo's sequence per n, text_bytes, the fitted
+#                  exponent, generate + compile time and the compiler's peak RSS;
+#                  arms cached in $(BUILD)/bench/scaling (first run ~2 min)
 #   bench-codegen  the generator itself (one run per arm; the machine is
 #                  shared, so these are wall-clock seconds)
 #   bench-la       armctl_la_* / armctl_rot_* on controller-sized inputs vs
@@ -19,7 +23,7 @@
 
 # scratch output (bench-codegen's generated arms)
 BENCH_DIR       := $(BUILD)/bench
-BENCH_ARM_NAMES  = $(filter onejoint twojoint threejoint ur5 jaco2,$(ARM_NAMES))
+BENCH_ARM_NAMES  = $(filter onejoint twojoint threejoint ur5 jaco2 panda iiwa14,$(ARM_NAMES))
 BENCH_ARM_BINS   = $(foreach a,$(BENCH_ARM_NAMES),$(BIN)/bench_arm_$(a))
 BENCH_BATCHES   ?= 4000
 BENCH_LA_BIN    := $(BIN)/bench_la
@@ -91,6 +95,12 @@ bench-codegen:
 
 BENCH_RUNS += bench-arms bench-codegen bench-la bench-path bench-lcm bench-demo
 
+.PHONY: bench-scaling
+bench-scaling:
+	@CC="$(CC)" CFLAGS="$(CSTD) $(CFLAGS_COMMON)" ARM_CFLAGS="$(ARM_CFLAGS)" MUJOCO_LIBS="$(MUJOCO_LIBS)" \
+	  $(PY) tools/bench/bench_scaling.py --out $(BENCH_DIR)/scaling
+BENCH_RUNS += bench-scaling
+
 # ---- armctld (issue 13; bench_daemon.c, inside tests/netns-run) -------------
 #   daemon_state_to_command_udpm (vs lcm_udpm_state_command_rtt of the same run),
 #   auth_verify_state and daemon_state_to_command_udpm_auth (armctld --key, vs the
@@ -152,3 +162,12 @@ BENCH_RUNS += bench-sliding
 bench-twohost: $(BENCH_DAEMON_BIN) $$(ARMCTLD_BIN) $$(ARM_LIBS_SO)
 	@tests/twohost/bench_rtt.sh $(BENCH_DAEMON_BIN) $(ARMCTLD_BIN) 2000
 BENCH_RUNS += bench-twohost
+
+# ---- bench-pinocchio (issue 15, optional, NOT in BENCH_RUNS or make test): armctl's
+# osc_terms vs Pinocchio (PyPI `pin`, in $(BUILD)/pin-venv, made on first use; one
+# C++ program, ~1 min and ~2.4 GB of g++ once) on ur5e's URDF, the MJCF arms and
+# bench-scaling's random serial arms; `vs=pinocchio` lines (bench_pinocchio.py).
+.PHONY: bench-pinocchio
+bench-pinocchio: $$(ARM_LIBS_SO)
+	@CC="$(CC)" CFLAGS="$(CSTD) $(CFLAGS_COMMON)" ARM_CFLAGS="$(ARM_CFLAGS)" \
+	  $(PY) tools/bench/bench_pinocchio.py --build $(BUILD)
