@@ -14,7 +14,9 @@
 #                     a separate tree $(BUILD)-san (tests/sanitize/module.mk)
 #   make fuzz         every libFuzzer target for FUZZ_SECONDS (default 60) s each,
 #                     in $(BUILD)-fuzz (tests/fuzz/module.mk)
+#   make hil          the hardware-in-loop scenarios (tests/hil)
 #   make clean        remove the build tree
+# (Not wrapped here: `make bench-pinocchio`, optional, tools/bench/module.mk.)
 #
 # Every source folder that builds something has a `module.mk` that builds
 # only the sources in that folder (tests/python/test_build.py checks it):
