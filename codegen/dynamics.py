@@ -7,8 +7,8 @@ moments for g, recursive Newton-Euler (q'' = 0, no gravity) for C(q,dq)dq,
 and the Christoffel-consistent factorisation
 C = sum_b J_b^T (I_b dJ_b + B(I_b, v_b) J_b) with
 B = 1/2 [v x* I - I v x + (I v) xbar*], so that B + B^T = dI/dt,
-C dq = Cdq and dM/dt = C + C^T. (The world-frame M, g and Cdq the tests
-compare these with live in tests/codegen/world_dynamics.py.)
+C dq = Cdq and dM/dt = C + C^T. (The world-frame formulation, world.py, and
+the staged one are compared with these in tests/codegen/test_codegen_smoke.py.)
 """
 import numpy as np
 

@@ -431,10 +431,9 @@ def _evaluate(model, exprs, q, dq, v=None):
 def test_link_world_and_staged_dynamics_agree():
     """The three formulations gen.py chooses between (link frames, world frame, staged world
     frame) give the same M, g, Cdq and C, and Cv = C v, on branchy (slide, fullinertia, welded
-    body, lumped finger); plus tests/codegen/world_dynamics.py's independent world-frame M, g,
-    Cdq. 1e-12 absolute (the same maths in another order)."""
+    body, lumped finger). 1e-12 absolute (the same maths in other frames and order); each is
+    also checked against MuJoCo (test_vs_mujoco)."""
     from codegen import gen, mjcf, sources
-    from world_dynamics import world_dynamics
     arm = mjcf.parse(sources.to_mjcf(BRANCHY), str(BRANCHY))
     flat = lambda A: [x for row in A for x in row]  # noqa: E731
     models = {how: gen.Model(arm, choice={f: ("chain" if f in ("T", "J", "dJ") else how)
@@ -444,12 +443,9 @@ def test_link_world_and_staged_dynamics_agree():
     n = models["link"].n
     rng = np.random.default_rng(11)
     ref = models["link"]
-    Mw, gw, cw = world_dynamics(ref)
     for _ in range(2):
         q, dq, v = rng.uniform(-1, 1, n), rng.normal(size=n), rng.normal(size=n)
         a = _evaluate(ref, flat(ref.M) + list(ref.g) + list(ref.Cdq) + flat(ref.C), q, dq)
-        np.testing.assert_allclose(_evaluate(ref, flat(Mw) + list(gw) + list(cw), q, dq), a[:n * n + 2 * n],
-                                   rtol=0, atol=1e-12)
         C = a[n * n + 2 * n:].reshape(n, n)
         for how, m in models.items():
             b = _evaluate(m, flat(m.M) + list(m.g) + list(m.Cdq) + flat(m.C), q, dq)
