@@ -195,11 +195,15 @@ def test_jitter_histogram(tmp_path):
     assert all(0 <= b < 20000 for b, _ in counts)
 
 
-def test_sched_fifo_not_permitted_is_a_warning():
+def test_sched_fifo_not_permitted_is_a_warning(nobody_copy):
     # RLIMIT_RTPRIO 0 makes SCHED_FIFO unavailable to an unprivileged process;
-    # as root, run as nobody (root would ignore the limit)
+    # as root, run as nobody (root would ignore the limit), from copies nobody can
+    # reach wherever the checkout is
     import resource
-    cmd = [str(ARMCTLD), "--arm", "ur5", "--lcm-url", "memq://", "--duration", "0.05", "--sched-fifo", "10"]
+    exe, arm = str(ARMCTLD), "ur5"
+    if os.geteuid() == 0:
+        exe, arm = map(str, nobody_copy(ARMCTLD, BUILD / "arms" / "ur5" / "libur5.so"))
+    cmd = [exe, "--arm", arm, "--lcm-url", "memq://", "--duration", "0.05", "--sched-fifo", "10"]
     if os.geteuid() == 0:
         cmd = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"] + cmd
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=20,

@@ -254,10 +254,12 @@ def test_pair_usage():
         assert p.returncode == 2 and "usage" in p.stderr, args
 
 
-def test_pair_works_unprivileged():
+def test_pair_works_unprivileged(nobody_copy):
     # without root (as nobody when this runs as root): unshare -r, the same pair
+    # (a copy nobody can reach wherever the checkout is)
     pre = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"] if os.geteuid() == 0 else []
-    out = subprocess.run(pre + [PAIR, "sleep", "10", "--", "sh", "-c",
+    pair = str(nobody_copy(PAIR)[0]) if os.geteuid() == 0 else PAIR
+    out = subprocess.run(pre + [pair, "sleep", "10", "--", "sh", "-c",
                                 'ip -o -4 addr show vpb; $ARMCTL_PAIR --exec a ip route'],
                          capture_output=True, text=True, timeout=30)
     assert out.returncode == 0, out.stderr
