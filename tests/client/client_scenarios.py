@@ -33,7 +33,7 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "tests" / "daemon"))
 import harness as H   # noqa: E402  (armsim / armctld starters, bounded stops)
 
-from armctl import arms, msgs, transformations   # noqa: E402
+from armctl import arms, demo, msgs, transformations   # noqa: E402
 from armctl.client import (Client, Controller, Fault, FaultError, Mode, Reason,   # noqa: E402
                            RejectedError, State, SupersededError)
 from armctl.path_planners import position_profiles as pp, velocity_profiles as vp   # noqa: E402
@@ -407,8 +407,13 @@ def log(outdir):
     P = "UR5L"
     path = pathlib.Path(outdir) / "run.lcmlog"
     try:
-        start(procs, P)
-        lg = procs.start(["/usr/bin/lcm-logger", "-q", "--force", "-c", f"{P}_.*", str(path)])
+        # as armctl.demo records: the lockstep pair niced below the logger, the
+        # logger with a large socket buffer, and stopped only once it caught up
+        # (under load it lost the PATH from its socket backlog, CI-like run)
+        for p in start(procs, P):
+            os.setpriority(os.PRIO_PROCESS, p.pid, 5)
+        lg = procs.start(["/usr/bin/lcm-logger", "-q", "--force", "-c", f"{P}_.*"] + demo.logger_url_args()
+                         + [str(path)])
         c = Client(P)
         wait_state(c)
         # lcm-logger is recording once its file holds data (lockstep STATEs flow
@@ -423,10 +428,12 @@ def log(outdir):
         c.send_path(x0 + [0.0, -0.2, 0.0], 0.3, target_orientation=[0, 0, 0.3], axes="sxyz",
                     max_angular_velocity=1.0)
         e2 = c.wait_until_reached(1e-3, 20)
+        last = c.status().state_utime
         c.close()
+        FIG["log_caught_up"] = demo.wait_logged(path, f"{P}_STATE", last, 15.0)
         rc = procs.stop(lg, signal.SIGINT)
         FIG["log_bytes"] = path.stat().st_size if path.exists() else 0
-        check("log_recorded", rc == 0 and FIG["log_bytes"] > 10000 and e1 <= 1e-3 and e2 <= 1e-3, (rc, FIG))
+        check("log_recorded", rc == 0 and FIG["log_caught_up"] and FIG["log_bytes"] > 10000 and e1 <= 1e-3 and e2 <= 1e-3, (rc, FIG))
     finally:
         procs.close()
 

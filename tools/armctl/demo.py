@@ -109,6 +109,16 @@ def send_markers(c, lc, legs, seq):
     return False
 
 
+def logger_url_args():
+    """lcm-logger's --lcm-url for $LCM_DEFAULT_URL with a 4 MB socket buffer (as far
+    as net.core.rmem_max allows): ~0.4 s of a lockstep pair's ~10 k messages/s
+    while the logger waits for a CPU. [] when the URL is not udpm."""
+    url = os.environ.get("LCM_DEFAULT_URL", "")
+    if not url.startswith("udpm://"):
+        return []
+    return [f"--lcm-url={url}{'&' if '?' in url else '?'}recv_buf_size=4194304"]
+
+
 def wait_logged(path, channel, utime, timeout):
     """True once the lcm log at path holds a STATE on channel with utime >= utime
     (read incrementally; an event still being written is re-read next time)."""
@@ -166,11 +176,8 @@ def run(args):
             # (stale timeout 2 s, not lockstep's 0.5 s: a machine loaded enough to pause
             # the simulator that long should not fault the demo)
         logger = shutil.which("lcm-logger", path="/usr/bin:" + os.environ.get("PATH", ""))
-        # a 4 MB socket buffer (as far as net.core.rmem_max allows): ~0.4 s of the
-        # lockstep pair's traffic while the logger waits for a CPU
-        url = os.environ.get("LCM_DEFAULT_URL", "")
-        big = [f"--lcm-url={url}{'&' if '?' in url else '?'}recv_buf_size=4194304"] if url.startswith("udpm://") else []
-        lg = procs.start("lcm-logger", [logger, "-q", "--force", "-c", f"{prefix}_.*"] + big + [str(log)])
+        lg = procs.start("lcm-logger", [logger, "-q", "--force", "-c", f"{prefix}_.*"] + logger_url_args()
+                         + [str(log)])
         c = Client(prefix, key=args.key)
         import lcm
         lc = lcm.LCM()
