@@ -401,11 +401,10 @@ def tmux():
         procs.close()
 
 
-def log(outdir):
-    arm = arms.load("ur5")
+def _record(arm, P, path):
+    """One recording: armsim + armctld (lockstep), lcm-logger, a reach and a path.
+    Returns (logger rc, caught up, errors, counts of TARGET and PATH in the log)."""
     procs = H.Procs()
-    P = "UR5L"
-    path = pathlib.Path(outdir) / "run.lcmlog"
     try:
         # as armctl.demo records: the lockstep pair niced below the logger, the
         # logger with a large socket buffer, and stopped only once it caught up
@@ -430,12 +429,34 @@ def log(outdir):
         e2 = c.wait_until_reached(1e-3, 20)
         last = c.status().state_utime
         c.close()
-        FIG["log_caught_up"] = demo.wait_logged(path, f"{P}_STATE", last, 15.0)
+        caught_up = demo.wait_logged(path, f"{P}_STATE", last, 15.0)
         rc = procs.stop(lg, signal.SIGINT)
-        FIG["log_bytes"] = path.stat().st_size if path.exists() else 0
-        check("log_recorded", rc == 0 and FIG["log_caught_up"] and FIG["log_bytes"] > 10000 and e1 <= 1e-3 and e2 <= 1e-3, (rc, FIG))
     finally:
         procs.close()
+    import lcm
+    n = {"TARGET": 0, "PATH": 0}
+    for ev in lcm.EventLog(str(path), "r"):
+        kind = ev.channel[len(P) + 1:]
+        if kind in n:
+            n[kind] += 1
+    return rc, caught_up, (e1, e2), n
+
+
+def log(outdir):
+    """A log for armctl plot: one TARGET, one PATH and the run between them. lcm-logger
+    is a UDP multicast receiver: on a starved CPU it can lose a message from its socket
+    buffer, which no test can prevent, so a recording that lacks the TARGET or the PATH
+    is made again (at most 3 times; the attempts are reported)."""
+    arm = arms.load("ur5")
+    path = pathlib.Path(outdir) / "run.lcmlog"
+    for attempt in range(1, 4):
+        rc, caught_up, (e1, e2), n = _record(arm, "UR5L", path)
+        FIG.update(log_attempts=attempt, log_caught_up=caught_up, log_counts=n,
+                   log_bytes=path.stat().st_size if path.exists() else 0)
+        if n == {"TARGET": 1, "PATH": 1}:
+            break
+    check("log_recorded", rc == 0 and caught_up and FIG["log_bytes"] > 10000 and e1 <= 1e-3 and e2 <= 1e-3
+          and n == {"TARGET": 1, "PATH": 1}, (rc, FIG))
 
 
 SCENARIOS = {"calls": calls, "fault": fault, "tmux": tmux, "log": log}
