@@ -1,8 +1,8 @@
 /* armctl_sliding: sliding control over the arm descriptor, step for step as
  * abr_control's Sliding (reference abr_control.md 2.3) with the holding
  * torque +g. The Cartesian mode takes T, J, M and g from one fused
- * osc_terms call and dJ from the descriptor; the Coriolis term goes through
- * coriolis_times, the only place C enters.
+ * osc_terms call and dJ from the descriptor; the Coriolis term is the
+ * descriptor's Cv(q, dq, dq_r), so C is never formed.
  *
  * pinv(J) (3 x n): numpy's SVD pseudo-inverse with rcond 1e-15 is, for a J
  * whose condition number is far below 1e15, exactly J^T (J J^T)^-1, which a
@@ -37,7 +37,7 @@ void armctl_sliding_config_default(armctl_sliding_config *cfg)
 static size_t sliding_doubles(int n)
 {
     const size_t nn = (size_t)n * n;
-    return 16 + 6 * (size_t)n + 6 * (size_t)n + nn + nn + n + 3 * (size_t)n +
+    return 16 + 6 * (size_t)n + 6 * (size_t)n + nn + n + 3 * (size_t)n +
            armctl_la_pinv_work(3, n);
 }
 
@@ -64,6 +64,8 @@ int armctl_sliding_init(armctl_sliding *c, const armctl_model *m,
     const int n = m->ndof;
     if (n < 1 || n > ARMCTL_NMAX)
         return sfail(c, "arm", ARMCTL_ESIZE);
+    if (!m->Cv)   /* every generated descriptor has it (ABI 2) */
+        return sfail(c, "arm", ARMCTL_EINVAL);
     if (!isfinite(cfg->kd))
         return sfail(c, "kd", ARMCTL_ENONFINITE);
     if (cfg->kd < 0.0)
@@ -84,7 +86,6 @@ int armctl_sliding_init(armctl_sliding *c, const armctl_model *m,
     c->J = p;  p += 6 * (size_t)n;
     c->dJ = p; p += 6 * (size_t)n;
     c->M = p;  p += nn;
-    c->C = p;  p += nn;
     c->g = p;  p += n;
     c->Jp = p; p += 3 * (size_t)n;
     c->pw = p; p += armctl_la_pinv_work(3, n);
@@ -159,19 +160,6 @@ static void qr_pinv_apply(const double A[], const double r[6], int n, const doub
     }
 }
 
-/* out (n) = C(q, dq) v. The one place Sliding multiplies by C: the generated
- * product Cv (O(n), the same Christoffel C; ABI 2) when the descriptor has it,
- * else C formed into Cw (n x n) and multiplied. */
-static void coriolis_times(const armctl_model *m, const double q[], const double dq[],
-                           const double v[], double Cw[], double out[])
-{
-    if (m->Cv) {
-        m->Cv(q, dq, v, out);
-        return;
-    }
-    m->C(q, dq, Cw);
-    armctl_la_mv(Cw, v, m->ndof, m->ndof, out);
-}
 
 int armctl_sliding_generate(armctl_sliding *c, const double q[], const double dq[],
                             const double target[], const double target_vel[],
@@ -251,7 +239,7 @@ int armctl_sliding_generate(armctl_sliding *c, const double q[], const double dq
     for (int i = 0; i < n; i++)
         s[i] = dq[i] - dqr[i];
     armctl_la_mv(c->M, ddqr, n, n, w);
-    coriolis_times(m, q, dq, dqr, c->C, cv);
+    m->Cv(q, dq, dqr, cv);   /* C(q, dq) dq_r, without forming C */
     for (int i = 0; i < n; i++)
         w[i] = w[i] + cv[i] + c->g[i] - c->cfg.kd * s[i];
     if (!armctl_la_all_finite(w, n))

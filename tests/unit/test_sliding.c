@@ -248,6 +248,10 @@ static void test_errors(void **state)
     assert_int_equal(armctl_sliding_init(&c, m, &cfg, WS, armctl_sliding_worksize(m) - 1), ARMCTL_ESIZE);
     assert_int_equal(armctl_sliding_init(&c, m, &cfg, (char *)WS + 4, sizeof WS - 8), ARMCTL_ESIZE);
     assert_string_equal(armctl_sliding_err_arg(&c), "mem");
+    armctl_model no_cv = *m;   /* a hand-made descriptor without the C(q, dq) v product */
+    no_cv.Cv = NULL;
+    assert_int_equal(armctl_sliding_init(&c, &no_cv, &cfg, WS, sizeof WS), ARMCTL_EINVAL);
+    assert_string_equal(armctl_sliding_err_arg(&c), "arm");
     assert_int_equal(armctl_sliding_init(&c, m, &cfg, WS, sizeof WS), ARMCTL_OK);
     double q[6] = {0.3, -1.2, 1.4, -0.8, -1.5, 0.4}, dq[6] = {0}, t[6] = {0.3, 0.1, 0.4}, u[6];
     assert_int_equal(armctl_sliding_generate(&c, q, dq, t, NULL, NULL, m->ee_frame, NULL, u), ARMCTL_OK);

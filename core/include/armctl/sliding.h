@@ -10,9 +10,8 @@
  *   s = dq - dq_r (abr_control's adaptation signal, kept after each step)
  *   u = M ddq_r + C(q, dq) dq_r + g - kd s
  * g is the torque that HOLDS the arm: abr_control adds its own g here,
- * whose sign is the opposite (README.md, differences). C(q, dq) dq_r goes
- * through one internal product (sliding.c), which a generated C(q, dq) v
- * can replace without forming the matrix. M is M + diag(armature) when
+ * whose sign is the opposite (README.md, differences). C(q, dq) dq_r is the
+ * descriptor's Cv (C is never formed). M is M + diag(armature) when
  * use_armature is set (default).
  *
  * Memory: armctl_sliding_worksize(m) bytes of caller memory (8-byte
@@ -43,7 +42,7 @@ typedef struct armctl_sliding {
     const char *err_arg;                /* after a failed call: name of the bad argument */
     double s[ARMCTL_NMAX];              /* (ndof) dq - dq_r of the last successful step */
     /* workspace, carved from the caller's memory by init */
-    double *T, *J, *dJ, *M, *C, *g;     /* 16, 6n, 6n, nn, nn, n */
+    double *T, *J, *dJ, *M, *g;         /* 16, 6n, 6n, nn, n */
     double *Jp, *pw;                    /* n x 3 pinv(J) or J^T's QR factors, armctl_la_pinv_work(3, n) */
 } armctl_sliding;
 
@@ -51,9 +50,10 @@ typedef struct armctl_sliding {
 void armctl_sliding_config_default(armctl_sliding_config *cfg);
 /* Bytes of caller memory a Sliding controller over this arm needs. */
 size_t armctl_sliding_worksize(const armctl_model *m);
-/* ARMCTL_ENONFINITE NaN/Inf kd or lamb, ARMCTL_EINVAL kd < 0, lamb < 0 or
- * cartesian not 0/1, ARMCTL_ESIZE small or unaligned mem or a bad ndof;
- * err_arg names it ("kd", "lamb", "cartesian", "mem", "arm"). */
+/* ARMCTL_ENONFINITE NaN/Inf kd or lamb, ARMCTL_EINVAL kd < 0, lamb < 0,
+ * cartesian not 0/1 or a descriptor without Cv, ARMCTL_ESIZE small or
+ * unaligned mem or a bad ndof; err_arg names it ("kd", "lamb", "cartesian",
+ * "mem", "arm"). */
 int armctl_sliding_init(armctl_sliding *c, const armctl_model *m,
                         const armctl_sliding_config *cfg, void *mem, size_t size);
 /* u (ndof, N.m) for state (q, dq). Cartesian: target, target_vel,
