@@ -79,7 +79,9 @@ def reach(P):
         ok = bus.wait_status(lambda s: s.state_seq >= 0, 20)
         if not check("state_across_link", ok and bus.state is not None, "no STATUS with a state"):
             return
-        bus.pump(1.0, lambda: bus.drivers)
+        # the first DRIVER can predate the first applied COMMAND (it is sent at
+        # start and at 10 Hz): wait for one that reports an applied COMMAND
+        bus.pump(5.0, lambda: bus.drivers and bus.drivers[-1][1].commands_applied > 0)
         dr = bus.drivers[-1][1] if bus.drivers else None
         check("driver_lockstep_in_a", dr is not None and dr.clock == D.CLOCK_LOCKSTEP and dr.commands_applied > 0,
               dr and (dr.clock, dr.commands_applied))
