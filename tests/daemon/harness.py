@@ -67,6 +67,22 @@ def armctld(procs, arm, prefix, clock, extra=(), env=None):
                        env=env)
 
 
+def pump(lc, seconds, until=None):
+    """Handle lc's messages for up to `seconds`, or until until() is true; returns
+    whether it is (True when there is no until)."""
+    end = time.monotonic() + seconds
+    fd = lc.fileno()
+    while True:
+        if until is not None and until():
+            return True
+        left = end - time.monotonic()
+        if left <= 0:
+            return bool(until()) if until is not None else True
+        r, _, _ = select.select([fd], [], [], min(left, 0.01))
+        if r:
+            lc.handle()
+
+
 class Bus:
     """The client's view of one prefix: newest STATUS / INFO / STATE / DRIVER,
     the COMMANDs seen, and senders that follow the client seq rule. With
@@ -119,17 +135,7 @@ class Bus:
         self.infos.append(msgs.normalize(msgs.arm_info_t.decode(data)))
 
     def pump(self, seconds, until=None):
-        end = time.monotonic() + seconds
-        fd = self.lc.fileno()
-        while True:
-            if until is not None and until():
-                return True
-            left = end - time.monotonic()
-            if left <= 0:
-                return bool(until()) if until is not None else True
-            r, _, _ = select.select([fd], [], [], min(left, 0.01))
-            if r:
-                self.lc.handle()
+        return pump(self.lc, seconds, until)
 
     def status(self):
         return self.statuses[-1][1] if self.statuses else None

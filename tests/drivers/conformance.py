@@ -34,8 +34,8 @@ import argparse
 import json
 import math
 import os
+import pathlib
 import random
-import select
 import signal
 import subprocess
 import sys
@@ -44,6 +44,9 @@ import time
 import lcm
 
 from armctl import msgs
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "daemon"))
+import harness  # noqa: E402  (its pump: the one receive loop the test scripts share)
 
 D = msgs.driver_status_t
 C = msgs.command_t
@@ -78,17 +81,7 @@ class Wire:
 
     def pump(self, seconds, until=None):
         """Handle messages for up to `seconds` (or until until() is true)."""
-        end = time.monotonic() + seconds
-        fd = self.lc.fileno()
-        while True:
-            if until is not None and until():
-                return True
-            left = end - time.monotonic()
-            if left <= 0:
-                return until() if until is not None else True
-            r, _, _ = select.select([fd], [], [], min(left, 0.01))
-            if r:
-                self.lc.handle()
+        return harness.pump(self.lc, seconds, until)
 
     def driver(self):
         return self.drivers[-1][1] if self.drivers else None
